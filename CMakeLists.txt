@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.20)
+project(granjam VERSION 0.1.0 DESCRIPTION "Jammed packings of frictional grains" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GRANJAM_OPENMP "Parallel force, gather and integration loops with OpenMP" ON)
+option(GRANJAM_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+if(GRANJAM_OPENMP)
+  find_package(OpenMP REQUIRED)
+endif()
+
+add_library(granjam_warnings INTERFACE)
+target_compile_options(granjam_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unknown-pragmas)
+
+add_library(granjam_core
+  src/granjam/contact/restitution_map.cpp
+  src/granjam/material/validate.cpp
+  src/granjam/neighbor/verlet_list.cpp
+  src/granjam/dynamics/engine.cpp
+  src/granjam/dynamics/observables.cpp
+  src/granjam/dynamics/time_step_advisor.cpp
+  src/granjam/dynamics/impact.cpp
+  src/granjam/setup/random_gas.cpp
+)
+target_include_directories(granjam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(granjam_core PUBLIC fmt::fmt PRIVATE granjam_warnings)
+if(GRANJAM_OPENMP)
+  target_link_libraries(granjam_core PUBLIC OpenMP::OpenMP_CXX)
+endif()
+target_compile_definitions(granjam_core PUBLIC GRANJAM_VERSION="${PROJECT_VERSION}")
+
+add_executable(granjam
+  apps/granjam/main.cpp
+  apps/granjam/cli_common.cpp
+  apps/granjam/cmd_impact.cpp
+  apps/granjam/cmd_simulate.cpp
+)
+target_link_libraries(granjam PRIVATE granjam_core CLI11::CLI11 nlohmann_json::nlohmann_json granjam_warnings)
+install(TARGETS granjam granjam_core)
+
+if(GRANJAM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,80 @@
+#include "cli_common.hpp"
+
+#include <cmath>
+#include <iostream>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "granjam/material/validate.hpp"
+#include "granjam/util/errors.hpp"
+
+namespace granjam::cli {
+
+void MaterialOptions::add_to(CLI::App& app) {
+  auto* e = app.add_option("--youngs-modulus", youngs_modulus, "Young's modulus E [Pa]");
+  auto* g = app.add_option("--shear-modulus", shear_modulus, "shear modulus G [Pa] (default 29e9, glass)");
+  e->excludes(g);
+  app.add_option("--poisson", poisson_ratio, "Poisson ratio nu, in (-1, 0.5)")->capture_default_str();
+  app.add_option("--density", density, "grain density [kg/m^3]")->capture_default_str();
+}
+
+Material MaterialOptions::material() const {
+  require_poisson_ratio("--poisson", poisson_ratio);
+  require_positive("--density", density);
+  if (youngs_modulus) {
+    require_positive("--youngs-modulus", *youngs_modulus);
+    return Material{*youngs_modulus, poisson_ratio, density};
+  }
+  const double g = shear_modulus.value_or(29e9);
+  require_positive("--shear-modulus", g);
+  return Material::from_shear_modulus(g, poisson_ratio, density);
+}
+
+CLI::Option* add_friction_option(CLI::App& app, double& mu, const std::string& description) {
+  return app
+      .add_option_function<std::string>(
+          "--mu",
+          [&mu](const std::string& text) {
+            if (text == "inf" || text == "infinity" || text == "Inf")
+              mu = INFINITY;
+            else {
+              std::size_t used = 0;
+              double value = 0.0;
+              try {
+                value = std::stod(text, &used);
+              } catch (const std::exception&) {
+                used = 0;
+              }
+              if (used != text.size() || !std::isfinite(value))
+                throw InputError("--mu", "must be a number >= 0 or inf (got '" + text + "')");
+              mu = value;
+            }
+            require_friction("--mu", mu);
+          },
+          description + " (a number >= 0, or inf)")
+      ->type_name("MU");
+}
+
+void add_threads_option(CLI::App& app, int& threads) {
+  app.add_option("--threads", threads, "OpenMP threads (default: all cores); results do not depend on it")
+      ->check(CLI::PositiveNumber);
+}
+
+void apply_threads(int threads) {
+#ifdef _OPENMP
+  if (threads > 0) omp_set_num_threads(threads);
+#else
+  (void)threads;
+#endif
+}
+
+nlohmann::json friction_json(double mu) {
+  if (std::isinf(mu)) return "inf";
+  return mu;
+}
+
+void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << '\n'; }
+
+}  // namespace granjam::cli

@@ -1,0 +1,39 @@
+// Pieces shared by the granjam subcommands: material options, friction parsing, JSON helpers.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "granjam/material/material.hpp"
+
+namespace granjam::cli {
+
+/// --youngs-modulus or --shear-modulus (one of them; default G = 29 GPa), --poisson, --density.
+struct MaterialOptions {
+  std::optional<double> youngs_modulus;
+  std::optional<double> shear_modulus;
+  double poisson_ratio = 0.2;
+  double density = 2500.0;
+
+  void add_to(CLI::App& app);
+  /// Validated material; throws InputError naming the option.
+  Material material() const;
+};
+
+/// Adds --mu, which accepts a number >= 0 or "inf" (contacts never slide).
+CLI::Option* add_friction_option(CLI::App& app, double& mu, const std::string& description);
+
+/// Adds --threads (OpenMP threads; default: all available) and applies it after parsing.
+void add_threads_option(CLI::App& app, int& threads);
+void apply_threads(int threads);
+
+/// JSON has no infinity: friction inf is written as the string "inf".
+nlohmann::json friction_json(double mu);
+
+/// Prints a JSON object on stdout, indented, followed by a newline.
+void print_json(const nlohmann::json& j);
+
+}  // namespace granjam::cli

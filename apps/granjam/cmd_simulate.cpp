@@ -1,0 +1,178 @@
+// granjam simulate: a small frictional DEM run (the README's main job for now): a random gas of
+// grains at --phi-init with random velocities, compressed isotropically at a constant strain
+// rate to --phi-final over --steps steps, then a summary of the state.
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "granjam/dynamics/engine.hpp"
+#include "granjam/dynamics/observables.hpp"
+#include "granjam/dynamics/time_step_advisor.hpp"
+#include "granjam/material/validate.hpp"
+#include "granjam/setup/random_gas.hpp"
+#include "granjam/util/errors.hpp"
+
+namespace granjam::cli {
+namespace {
+
+struct SimulateOptions {
+  MaterialOptions material;
+  int dim = 3;
+  std::size_t n = 1000;
+  double radius = kDefaultRadius;
+  double mu = 0.3;
+  double restitution = 0.5;
+  double phi_init = 0.3;
+  double phi_final = 0.5;
+  double speed = 0.1;
+  std::uint64_t steps = 20000;
+  std::uint64_t seed = 1;
+  std::optional<double> time_step;
+  double background_damping = 0.0;
+  int threads = 0;
+  bool json = false;
+  bool quiet = false;
+};
+
+template <int D>
+void run(const SimulateOptions& o) {
+  const Material material = o.material.material();
+  require_positive("--radius", o.radius);
+  require_non_negative("--speed", o.speed);
+  if (!(o.phi_final > 0.0 && o.phi_final < 1.0))
+    throw InputError("--phi-final", fmt::format("must lie in (0, 1) (got {})", o.phi_final));
+  if (o.steps < 1) throw InputError("--steps", "must be at least 1");
+  GasState<D> gas = random_gas<D>(o.n, o.radius, material.density, o.phi_init, o.seed);
+  std::mt19937_64 rng(o.seed ^ 0x9E3779B97F4A7C15ull);
+  randomize_velocities(gas.particles, o.speed, rng);
+
+  // Per-axis strain rate taking the volume fraction from phi_init to phi_final over the run,
+  // the time step from the advisor unless given.
+  const double max_approach = 2.0 * std::sqrt(static_cast<double>(D)) * o.speed;
+  const TimeStepAdvice advice = advise_time_step(material, o.radius, std::fmax(max_approach, 1e-3), 0.0);
+  const double dt = o.time_step.value_or(advice.time_step);
+  require_positive("--time-step", dt);
+  const double duration = dt * static_cast<double>(o.steps);
+  const double strain_rate = std::log(o.phi_init / o.phi_final) / (D * duration);
+  gas.box.set_isotropic_strain_rate(strain_rate);
+
+  EngineSettings settings;
+  settings.material = material;
+  settings.friction = o.mu;
+  settings.restitution = o.restitution;
+  settings.time_step = dt;
+  settings.background_damping = o.background_damping;
+  Engine<D> engine(settings, gas.box, std::move(gas.particles));
+
+  const auto start = std::chrono::steady_clock::now();
+  auto last_report = start;
+  const std::uint64_t chunk = 100;
+  while (engine.step_count() < o.steps) {
+    engine.run(std::min<std::uint64_t>(chunk, o.steps - engine.step_count()));
+    const auto now = std::chrono::steady_clock::now();
+    if (!o.quiet && now - last_report > std::chrono::seconds(2)) {
+      last_report = now;
+      const double elapsed = std::chrono::duration<double>(now - start).count();
+      const double done = static_cast<double>(engine.step_count()) / o.steps;
+      std::cerr << fmt::format("simulate: step {}/{} ({:.0f}%), pressure {:.3g}, ETA {:.0f} s\n",
+                               engine.step_count(), o.steps, 100 * done, stress(engine).pressure(),
+                               elapsed * (1 - done) / done);
+    }
+  }
+  const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  double grain_volume_sum = 0.0;
+  for (double r : engine.particles().radius) grain_volume_sum += grain_volume<D>(r);
+  const double phi = grain_volume_sum / engine.box().volume();
+  const std::size_t contacts = touching_pairs(engine);
+  std::size_t sliding = 0;
+  double max_overlap = 0.0;
+  for (const auto& s : engine.slots()) {
+    sliding += (s.overlap > 0.0 && s.sliding) ? 1 : 0;
+    max_overlap = std::fmax(max_overlap, s.overlap);
+  }
+  const Stress<D> sigma = stress(engine);
+  const KineticEnergy kinetic = kinetic_energy(engine.particles());
+  const ElasticEnergy elastic = elastic_energy(engine);
+  const double throughput = static_cast<double>(o.n) * o.steps / wall_seconds;
+  const double contacts_per_grain = 2.0 * contacts / static_cast<double>(o.n);
+
+  if (o.json) {
+    print_json({{"dim", D},
+                {"n", o.n},
+                {"mu", friction_json(o.mu)},
+                {"restitution", o.restitution},
+                {"seed", o.seed},
+                {"steps", o.steps},
+                {"time_step", dt},
+                {"simulated_time", engine.time()},
+                {"phi_init", o.phi_init},
+                {"phi", phi},
+                {"pressure", sigma.pressure()},
+                {"contact_pressure", sigma.contact_pressure()},
+                {"contacts", contacts},
+                {"contacts_per_grain", contacts_per_grain},
+                {"sliding_contacts", sliding},
+                {"max_overlap_over_radius", max_overlap / o.radius},
+                {"kinetic_energy", kinetic.total()},
+                {"elastic_energy", elastic.total()},
+                {"neighbor_rebuilds", engine.neighbors().build_count()},
+                {"wall_seconds", wall_seconds},
+                {"particle_steps_per_second", throughput}});
+    return;
+  }
+  const char* unit = D == 3 ? "Pa" : "N/m";
+  std::cout << fmt::format("granjam simulate: {}D, {} grains, mu = {}, e = {}, seed {}\n", D, o.n, o.mu, o.restitution,
+                           o.seed);
+  std::cout << fmt::format("  steps               {} x {:.4g} s = {:.4g} s simulated\n", o.steps, dt, engine.time());
+  std::cout << fmt::format("  volume fraction     {:.4f} -> {:.4f}\n", o.phi_init, phi);
+  std::cout << fmt::format("  pressure            {:.4g} {} (contacts {:.4g}, kinetic {:.4g})\n", sigma.pressure(),
+                           unit, sigma.contact_pressure(), sigma.pressure() - sigma.contact_pressure());
+  std::cout << fmt::format("  contacts            {} ({:.3f} per grain), {} sliding\n", contacts, contacts_per_grain,
+                           sliding);
+  std::cout << fmt::format("  max overlap         {:.3g} R\n", max_overlap / o.radius);
+  std::cout << fmt::format("  energy              kinetic {:.4g} J, elastic {:.4g} J\n", kinetic.total(), elastic.total());
+  std::cout << fmt::format("  neighbour rebuilds  {}\n", engine.neighbors().build_count());
+  std::cout << fmt::format("  wall time           {:.2f} s ({:.3g} particle-steps/s)\n", wall_seconds, throughput);
+}
+
+}  // namespace
+
+void register_simulate(CLI::App& app) {
+  auto o = std::make_shared<SimulateOptions>();
+  auto* cmd = app.add_subcommand("simulate", "Compress a random frictional gas and summarise the state");
+  o->material.add_to(*cmd);
+  cmd->add_option("--dim", o->dim, "dimension, 2 or 3")->capture_default_str();
+  cmd->add_option("--n", o->n, "number of grains")->capture_default_str();
+  cmd->add_option("--radius", o->radius, "grain radius [m]")->capture_default_str();
+  add_friction_option(*cmd, o->mu, "friction coefficient (default 0.3)");
+  cmd->add_option("--restitution", o->restitution, "coefficient of restitution e, in (0, 1]")->capture_default_str();
+  cmd->add_option("--phi-init", o->phi_init, "initial volume fraction of the random gas")->capture_default_str();
+  cmd->add_option("--phi-final", o->phi_final, "volume fraction at the end of the compression")->capture_default_str();
+  cmd->add_option("--speed", o->speed, "initial velocity components uniform in [-speed, speed] [m/s]")
+      ->capture_default_str();
+  cmd->add_option("--steps", o->steps, "number of time steps")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
+  cmd->add_option("--time-step", o->time_step, "time step [s] (default: the advisor's)");
+  cmd->add_option("--background-damping", o->background_damping, "background damping rate [1/s]")
+      ->capture_default_str();
+  add_threads_option(*cmd, o->threads);
+  cmd->add_flag("--json", o->json, "print one JSON object");
+  cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
+  cmd->callback([o] {
+    apply_threads(o->threads);
+    if (o->dim == 2)
+      run<2>(*o);
+    else if (o->dim == 3)
+      run<3>(*o);
+    else
+      throw InputError("--dim", fmt::format("must be 2 or 3 (got {})", o->dim));
+  });
+}
+
+}  // namespace granjam::cli

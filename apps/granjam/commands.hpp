@@ -1,0 +1,11 @@
+// Each subcommand registers its options and the callback that runs it.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace granjam::cli {
+
+void register_impact(CLI::App& app);
+void register_simulate(CLI::App& app);
+
+}  // namespace granjam::cli

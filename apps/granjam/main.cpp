@@ -1,0 +1,37 @@
+// granjam: jammed packings of frictional grains. One executable, one subcommand per job.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "granjam/util/errors.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"granjam " GRANJAM_VERSION ": jammed packings of frictional grains (DEM, Hertz-Mindlin-Coulomb)"};
+  app.set_version_flag("--version", GRANJAM_VERSION);
+  app.require_subcommand(1);
+  granjam::cli::register_simulate(app);
+  granjam::cli::register_impact(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "granjam: error: " << e.what() << '\n';
+    return 2;
+  } catch (const granjam::InputError& e) {
+    std::cerr << "granjam: error: " << e.parameter() << ": " << e.what() << '\n';
+    return 2;
+  } catch (const granjam::BlowUpError& e) {
+    std::cerr << "granjam: " << e.what() << '\n';
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "granjam: internal error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

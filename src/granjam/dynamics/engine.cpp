@@ -1,0 +1,251 @@
+#include "granjam/dynamics/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "granjam/contact/restitution_map.hpp"
+#include "granjam/material/validate.hpp"
+#include "granjam/util/errors.hpp"
+
+namespace granjam {
+
+void validate(const EngineSettings& s) {
+  validate_material(s.material, "--youngs-modulus", "--poisson", "--density");
+  require_friction("--mu", s.friction);
+  require_restitution("--restitution", s.restitution);
+  require_positive("--time-step", s.time_step);
+  if (s.skin) require_positive("--skin", *s.skin);
+  require_non_negative("--background-damping", s.background_damping);
+  if (!(s.max_overlap_fraction > 0.0 && s.max_overlap_fraction <= 1.0))
+    throw InputError("--max-overlap", fmt::format("must lie in (0, 1] (got {})", s.max_overlap_fraction));
+}
+
+template <int D>
+Engine<D>::Engine(const EngineSettings& settings, const PeriodicBox<D>& box, Particles<D> particles,
+                  std::vector<Wall> walls)
+    : settings_(settings), box_(box), particles_(std::move(particles)), walls_(std::move(walls)) {
+  validate(settings_);
+  if (particles_.size() < 1) throw InputError("--n", "needs at least one grain");
+  for (int k = 0; k < D; ++k) require_positive("box", box_.lengths()[k]);
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
+    require_positive("--radius", particles_.radius[i]);
+    for (int k = 0; k < D; ++k) require_finite("position", particles_.position[i][k]);
+    particles_.position[i] = box_.wrap(particles_.position[i]);
+  }
+  for (const Wall& w : walls_)
+    if (w.axis < 0 || w.axis >= D || (w.side != 1 && w.side != -1)) throw InputError("wall", "axis or side out of range");
+  if (!settings_.skin) settings_.skin = 0.2 * particles_.max_radius();
+
+  const double alpha = damping_from_restitution(settings_.restitution);
+  pair_law_ = ContactLawParams::make(effective_moduli(settings_.material, settings_.material), alpha, settings_.friction);
+  wall_law_ = ContactLawParams::make(effective_moduli_with_rigid_wall(settings_.material), alpha, settings_.friction);
+  wall_contacts_.assign(particles_.size() * walls_.size(), WallContact<D>{});
+  rebuild_neighbors();
+  compute_forces();
+}
+
+template <int D>
+void Engine<D>::set_time_step(double dt) {
+  require_positive("--time-step", dt);
+  settings_.time_step = dt;
+}
+
+template <int D>
+void Engine<D>::refresh() {
+  for (auto& x : particles_.position) x = box_.wrap(x);
+  if (neighbors_.needs_rebuild(particles_.position, box_)) rebuild_neighbors();
+  compute_forces();
+}
+
+template <int D>
+void Engine<D>::rebuild_neighbors() {
+  VerletList<D> fresh;
+  fresh.build(particles_.position, particles_.radius, box_, *settings_.skin);
+  // Carry every tangential history over to the new slots: both lists are sorted by (i, j).
+  std::vector<TangentialHistory<D>> carried(fresh.pair_count());
+  if (neighbors_.pair_count() > 0) {
+    const std::size_t n = particles_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      std::size_t o = neighbors_.row_begin(i);
+      const std::size_t o_end = neighbors_.row_begin(i + 1);
+      for (std::size_t s = fresh.row_begin(i); s < fresh.row_begin(i + 1); ++s) {
+        while (o < o_end && neighbors_.second(o) < fresh.second(s)) ++o;
+        if (o < o_end && neighbors_.second(o) == fresh.second(s)) carried[s] = histories_[o];
+      }
+    }
+  }
+  neighbors_ = std::move(fresh);
+  histories_ = std::move(carried);
+  slots_.assign(neighbors_.pair_count(), ContactSlot<D>{});
+}
+
+template <int D>
+void Engine<D>::compute_forces() {
+  const auto& x = particles_.position;
+  const auto& v = particles_.velocity;
+  const auto& w = particles_.angular_velocity;
+  const auto& radius = particles_.radius;
+  const auto& mass = particles_.mass;
+  const double dt = settings_.time_step;
+  const double overlap_limit = settings_.max_overlap_fraction;
+  const std::size_t m = slots_.size();
+  bool runaway = false;
+
+  // 1. Every listed pair once, into its own slot.
+#pragma omp parallel for schedule(static) reduction(|| : runaway)
+  for (std::size_t s = 0; s < m; ++s) {
+    const int i = neighbors_.first(s), j = neighbors_.second(s);
+    ContactSlot<D>& slot = slots_[s];
+    const Vec<D> dx = box_.minimum_image(x[j] - x[i]);
+    const double dist2 = dot(dx, dx);
+    const double reach = radius[i] + radius[j];
+    if (!(dist2 < reach * reach)) {
+      runaway = runaway || std::isnan(dist2);
+      slot = ContactSlot<D>{};
+      histories_[s] = TangentialHistory<D>{};
+      continue;
+    }
+    const double dist = std::sqrt(dist2);
+    ContactKinematics<D> k;
+    k.overlap = reach - dist;
+    if (!(k.overlap < overlap_limit * std::fmin(radius[i], radius[j]))) runaway = true;
+    k.normal = dx * (1.0 / dist);
+    const double arm_i = radius[i] - 0.5 * k.overlap, arm_j = radius[j] - 0.5 * k.overlap;
+    k.radius_eff = effective_harmonic(radius[i], radius[j]);
+    k.mass_eff = effective_harmonic(mass[i], mass[j]);
+    // Surface velocity of j relative to i at the contact point, with the image velocity edot . r.
+    k.relative_velocity = v[j] - v[i] + box_.affine_velocity(dx) - cross(arm_i * w[i] + arm_j * w[j], k.normal);
+    if constexpr (D == 3) k.twist_rate = 0.5 * dot(w[i] + w[j], k.normal);
+    const ContactForce<D> f = hertz_mindlin_contact(pair_law_, k, dt, histories_[s]);
+    const auto n_cross_ft = cross(k.normal, f.tangential_force);
+    slot.force_on_first = f.tangential_force - f.normal_force * k.normal;
+    slot.torque_on_first = arm_i * n_cross_ft;
+    slot.torque_on_second = arm_j * n_cross_ft;
+    slot.normal_force = f.normal_force;
+    slot.overlap = k.overlap;
+    slot.sliding = f.sliding;
+  }
+  if (runaway) {
+    for (std::size_t s = 0; s < m; ++s) {
+      const int i = neighbors_.first(s), j = neighbors_.second(s);
+      const double ratio = slots_[s].overlap / std::fmin(radius[i], radius[j]);
+      if (!(ratio < overlap_limit) || std::isnan(dot(x[i], x[j])))
+        throw BlowUpError(fmt::format(
+            "blow-up at step {}: grains {} and {} overlap by {:.3g} of the smaller radius (limit {}); "
+            "reduce --time-step (now {:.3g} s) or the loading rate",
+            step_, i, j, ratio, overlap_limit, dt));
+    }
+    throw BlowUpError(fmt::format("blow-up at step {}: a grain position became NaN; reduce --time-step (now {:.3g} s)",
+                                  step_, dt));
+  }
+
+  // 2. Each grain gathers its slots in slot order, then its wall contacts and damping.
+  const std::size_t n = particles_.size();
+  const std::size_t n_walls = walls_.size();
+  const double gamma_b = settings_.background_damping;
+  bool wall_runaway = false;
+#pragma omp parallel for schedule(static) reduction(|| : wall_runaway)
+  for (std::size_t p = 0; p < n; ++p) {
+    Vec<D> force{};
+    Angular<D> torque{};
+    for (std::size_t q = neighbors_.incident_begin(p); q < neighbors_.incident_end(p); ++q) {
+      const std::int64_t code = neighbors_.incident(q);
+      if (code >= 0) {
+        const ContactSlot<D>& slot = slots_[static_cast<std::size_t>(code)];
+        force += slot.force_on_first;
+        torque += slot.torque_on_first;
+      } else {
+        const ContactSlot<D>& slot = slots_[static_cast<std::size_t>(~code)];
+        force -= slot.force_on_first;
+        torque += slot.torque_on_second;
+      }
+    }
+    for (std::size_t wi = 0; wi < n_walls; ++wi) {
+      const Wall& wall = walls_[wi];
+      WallContact<D>& c = wall_contacts_[p * n_walls + wi];
+      const double overlap = radius[p] - wall.side * (x[p][wall.axis] - wall.position);
+      if (!(overlap > 0.0)) {
+        c = WallContact<D>{};
+        continue;
+      }
+      if (!(overlap < overlap_limit * radius[p])) wall_runaway = true;
+      ContactKinematics<D> k;
+      k.overlap = overlap;
+      k.normal[wall.axis] = -wall.side;  // from the grain towards the wall
+      const double arm = radius[p] - overlap;  // the contact point lies on the wall plane
+      k.radius_eff = radius[p];
+      k.mass_eff = mass[p];
+      k.relative_velocity = -v[p] - cross(arm * w[p], k.normal);
+      if constexpr (D == 3) k.twist_rate = 0.5 * dot(w[p], k.normal);
+      const ContactForce<D> f = hertz_mindlin_contact(wall_law_, k, dt, c.history);
+      c.force = f.tangential_force - f.normal_force * k.normal;
+      c.torque = arm * cross(k.normal, f.tangential_force);
+      c.normal_force = f.normal_force;
+      c.overlap = overlap;
+      c.sliding = f.sliding;
+      force += c.force;
+      torque += c.torque;
+    }
+    if (gamma_b > 0.0) {
+      force -= (gamma_b * mass[p]) * v[p];
+      torque -= (gamma_b / particles_.inverse_inertia[p]) * w[p];
+    }
+    particles_.force[p] = force;
+    particles_.torque[p] = torque;
+  }
+  if (wall_runaway)
+    throw BlowUpError(fmt::format("blow-up at step {}: a grain overlaps a wall by more than {} of its radius; "
+                                  "reduce --time-step (now {:.3g} s)",
+                                  step_, overlap_limit, dt));
+}
+
+template <int D>
+void Engine<D>::kick(double half_dt) {
+  auto& p = particles_;
+  const std::size_t n = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.velocity[i] += (half_dt * p.inverse_mass[i]) * p.force[i];
+    p.angular_velocity[i] += (half_dt * p.inverse_inertia[i]) * p.torque[i];
+  }
+}
+
+template <int D>
+void Engine<D>::drift(double dt) {
+  auto& p = particles_;
+  const std::size_t n = p.size();
+  const Vec<D> stretch = box_.deformation_factors(dt);
+  bool deforming = false;
+  for (int k = 0; k < D; ++k) deforming = deforming || stretch[k] != 1.0;
+  if (deforming) box_.scale_lengths(stretch);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec<D> xi = p.position[i] + dt * p.velocity[i];
+    if (deforming) xi = hadamard(xi, stretch);  // affine remap: x -> x L(t+dt)/L(t)
+    p.position[i] = box_.wrap(xi);
+  }
+}
+
+template <int D>
+void Engine<D>::step() {
+  const double dt = settings_.time_step;
+  kick(0.5 * dt);
+  drift(dt);
+  ++step_;
+  time_ += dt;
+  if (neighbors_.needs_rebuild(particles_.position, box_)) rebuild_neighbors();
+  compute_forces();
+  kick(0.5 * dt);
+}
+
+template <int D>
+void Engine<D>::run(std::uint64_t steps) {
+  for (std::uint64_t s = 0; s < steps; ++s) step();
+}
+
+template class Engine<2>;
+template class Engine<3>;
+
+}  // namespace granjam

@@ -1,0 +1,113 @@
+// The discrete-element engine: grains in a periodic deforming box (plus optional rigid walls),
+// Hertz–Mindlin–Coulomb contacts, velocity-Verlet integration of translation and rotation.
+//
+// Determinism: every contact is evaluated once into its own slot; each grain then gathers its
+// slots in a fixed (slot) order. No atomics, no thread-dependent order: the same inputs give the
+// same bits for any number of OpenMP threads.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "granjam/contact/hertz_mindlin.hpp"
+#include "granjam/geometry/periodic_box.hpp"
+#include "granjam/material/material.hpp"
+#include "granjam/neighbor/verlet_list.hpp"
+#include "granjam/particles/particles.hpp"
+
+namespace granjam {
+
+/// Run-constant settings of the engine, in SI units. Names in errors are the CLI's option names.
+struct EngineSettings {
+  Material material = Material::glass();
+  double friction = 0.3;             ///< mu in [0, inf]
+  double restitution = 0.5;          ///< e in (0, 1], mapped to the Tsuji alpha (restitution_map.hpp)
+  double time_step = 0.0;            ///< [s], > 0 (see time_step_advisor.hpp for the default)
+  std::optional<double> skin;        ///< Verlet skin [m]; default 0.2 R_max
+  double background_damping = 0.0;   ///< rate gamma_b [1/s] of F = -gamma_b m c, T = -gamma_b I omega
+  double max_overlap_fraction = 0.1; ///< blow-up limit on delta / min(R_i, R_j)
+};
+
+/// Throws InputError naming the offending option.
+void validate(const EngineSettings& s);
+
+/// State of one grain–grain slot (a listed pair) after the last force evaluation.
+template <int D>
+struct ContactSlot {
+  Vec<D> force_on_first{};          ///< F on i (= -F on j)
+  Angular<D> torque_on_first{};     ///< (R_i - delta/2) n x F_t
+  Angular<D> torque_on_second{};    ///< (R_j - delta/2) n x F_t
+  double normal_force = 0.0;        ///< F_n >= 0
+  double overlap = 0.0;             ///< delta; <= 0 when the pair does not touch
+  bool sliding = false;
+};
+
+/// State of one grain–wall pair after the last force evaluation.
+template <int D>
+struct WallContact {
+  Vec<D> force{};
+  Angular<D> torque{};
+  double normal_force = 0.0;
+  double overlap = 0.0;
+  bool sliding = false;
+  TangentialHistory<D> history{};
+};
+
+template <int D>
+class Engine {
+ public:
+  Engine(const EngineSettings& settings, const PeriodicBox<D>& box, Particles<D> particles,
+         std::vector<Wall> walls = {});
+
+  /// One velocity-Verlet step: half kick, drift (with the affine box deformation), forces, half kick.
+  void step();
+  void run(std::uint64_t steps);
+
+  /// Recomputes forces after the caller changed the state (positions, velocities, box).
+  void refresh();
+
+  const Particles<D>& particles() const { return particles_; }
+  /// Mutable grain state; call refresh() after changing it.
+  Particles<D>& particles() { return particles_; }
+  const PeriodicBox<D>& box() const { return box_; }
+  PeriodicBox<D>& box() { return box_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  const EngineSettings& settings() const { return settings_; }
+  const ContactLawParams& pair_law() const { return pair_law_; }
+  const ContactLawParams& wall_law() const { return wall_law_; }
+
+  double time() const { return time_; }
+  std::uint64_t step_count() const { return step_; }
+  double time_step() const { return settings_.time_step; }
+  void set_time_step(double dt);
+
+  const VerletList<D>& neighbors() const { return neighbors_; }
+  const std::vector<ContactSlot<D>>& slots() const { return slots_; }
+  const std::vector<TangentialHistory<D>>& histories() const { return histories_; }
+  /// Grain–wall state of grain p and wall w.
+  const WallContact<D>& wall_contact(std::size_t p, std::size_t w) const { return wall_contacts_[p * walls_.size() + w]; }
+
+ private:
+  void rebuild_neighbors();
+  void compute_forces();
+  void kick(double half_dt);
+  void drift(double dt);
+
+  EngineSettings settings_;
+  PeriodicBox<D> box_;
+  Particles<D> particles_;
+  std::vector<Wall> walls_;
+  ContactLawParams pair_law_, wall_law_;
+  VerletList<D> neighbors_;
+  std::vector<ContactSlot<D>> slots_;
+  std::vector<TangentialHistory<D>> histories_;
+  std::vector<WallContact<D>> wall_contacts_;
+  double time_ = 0.0;
+  std::uint64_t step_ = 0;
+};
+
+extern template class Engine<2>;
+extern template class Engine<3>;
+
+}  // namespace granjam

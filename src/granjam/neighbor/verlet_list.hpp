@@ -1,0 +1,62 @@
+// Verlet (half) neighbour list with a skin, built from a cell list, in compressed-row form:
+// each pair (i, j), i < j, appears once as a "slot", rows sorted by j. Rebuilt when a grain has
+// moved, relative to the affine flow of the box, far enough that an unlisted pair could touch.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "granjam/geometry/periodic_box.hpp"
+#include "granjam/geometry/vec.hpp"
+
+namespace granjam {
+
+template <int D>
+class VerletList {
+ public:
+  /// Builds the list of all pairs with minimum-image distance below 2 R_max + skin.
+  void build(const std::vector<Vec<D>>& position, const std::vector<double>& radius, const PeriodicBox<D>& box,
+             double skin);
+
+  /// True when the list may miss a touching pair: with lambda the smallest box stretch since
+  /// the build and d_max the largest grain displacement relative to the affine flow,
+  /// lambda (2 R_max + skin) - 2 d_max < 2 R_max. Throws BlowUpError on non-finite positions.
+  bool needs_rebuild(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box) const;
+
+  std::size_t pair_count() const { return pair_j_.size(); }
+  std::size_t particle_count() const { return row_offset_.empty() ? 0 : row_offset_.size() - 1; }
+  int first(std::size_t slot) const { return pair_i_[slot]; }
+  int second(std::size_t slot) const { return pair_j_[slot]; }
+  /// Slots of row i (pairs (i, j) with j > i): [row_begin(i), row_begin(i + 1)).
+  std::size_t row_begin(std::size_t i) const { return row_offset_[i]; }
+
+  /// Slots touching grain p in increasing slot order, encoded as s (p is first) or ~s (second).
+  std::size_t incident_begin(std::size_t p) const { return incident_offset_[p]; }
+  std::size_t incident_end(std::size_t p) const { return incident_offset_[p + 1]; }
+  std::int64_t incident(std::size_t k) const { return incident_[k]; }
+
+  double cutoff() const { return cutoff_; }
+  std::uint64_t build_count() const { return builds_; }
+
+ private:
+  void build_rows_cells(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box);
+  void build_rows_all_pairs(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box);
+  void build_incidence();
+
+  std::vector<std::size_t> row_offset_;
+  std::vector<int> pair_i_, pair_j_;
+  std::vector<std::size_t> incident_offset_;
+  std::vector<std::int64_t> incident_;
+  std::vector<std::vector<int>> rows_;  // scratch, reused between builds
+  std::vector<Vec<D>> reference_reduced_;  // x / L at the build
+  Vec<D> reference_lengths_{};
+  double cutoff_ = 0.0, contact_range_ = 0.0;
+  std::uint64_t builds_ = 0;
+};
+
+/// Brute-force O(N^2) list of the same pairs, the oracle of the tests.
+template <int D>
+std::vector<std::pair<int, int>> all_pairs_within(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box,
+                                                  double cutoff);
+
+}  // namespace granjam

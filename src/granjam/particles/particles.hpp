@@ -1,0 +1,55 @@
+// Grain state as a structure of arrays: one array per field, indexed by grain.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "granjam/geometry/vec.hpp"
+#include "granjam/material/material.hpp"
+
+namespace granjam {
+
+template <int D>
+struct Particles {
+  std::vector<Vec<D>> position;              ///< centre [m], inside [0, L)
+  std::vector<Vec<D>> velocity;              ///< peculiar velocity (relative to the affine flow) [m/s]
+  std::vector<Angular<D>> angular_velocity;  ///< spin [rad/s]; 2D: about the plane normal
+  std::vector<Vec<D>> force;                 ///< net force of the last force evaluation [N]
+  std::vector<Angular<D>> torque;            ///< net torque of the last force evaluation [N m]
+  std::vector<double> radius;                ///< [m]
+  std::vector<double> mass;                  ///< sphere mass 4/3 pi R^3 rho, also in 2D [kg]
+  std::vector<double> inverse_mass;
+  std::vector<double> inverse_inertia;       ///< 1 / (2/5 m R^2)
+
+  std::size_t size() const { return position.size(); }
+
+  /// Adds a grain at rest; mass and inertia follow from the radius and the density.
+  void add(const Vec<D>& x, double r, double density) {
+    position.push_back(x);
+    velocity.push_back(Vec<D>{});
+    angular_velocity.push_back(Angular<D>{});
+    force.push_back(Vec<D>{});
+    torque.push_back(Angular<D>{});
+    radius.push_back(r);
+    const double m = sphere_mass(r, density);
+    mass.push_back(m);
+    inverse_mass.push_back(1.0 / m);
+    inverse_inertia.push_back(1.0 / sphere_moment_of_inertia(m, r));
+  }
+
+  double max_radius() const {
+    double m = 0.0;
+    for (double r : radius) m = r > m ? r : m;
+    return m;
+  }
+};
+
+/// A rigid flat wall (infinitely stiff and massive), normal to `axis` at `position`. Grains
+/// live on the side given by `side` (+1: x_axis > position, -1: x_axis < position).
+struct Wall {
+  int axis = 0;
+  double position = 0.0;
+  int side = 1;
+};
+
+}  // namespace granjam

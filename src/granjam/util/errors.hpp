@@ -1,0 +1,28 @@
+// Error types that cross the engine/CLI boundary.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace granjam {
+
+/// A parameter given by the user is out of range. `parameter` names it as the user wrote it
+/// (e.g. "--radius"); the CLI prints "granjam: error: <parameter>: <what>" and exits with 2.
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string parameter, const std::string& message)
+      : std::runtime_error(message), parameter_(std::move(parameter)) {}
+  const std::string& parameter() const { return parameter_; }
+
+ private:
+  std::string parameter_;
+};
+
+/// The dynamics became unphysical (NaN, runaway overlap). The message names the step and what
+/// to change; the CLI exits with 3.
+class BlowUpError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace granjam
