@@ -121,7 +121,7 @@ void run(const SimulateOptions& o) {
                 {"max_overlap_over_radius", max_overlap / o.radius},
                 {"kinetic_energy", kinetic.total()},
                 {"elastic_energy", elastic.total()},
-                {"neighbor_rebuilds", engine.neighbors().build_count()},
+                {"neighbor_rebuilds", engine.neighbor_builds()},
                 {"wall_seconds", wall_seconds},
                 {"particle_steps_per_second", throughput}});
     return;
@@ -137,7 +137,7 @@ void run(const SimulateOptions& o) {
                            sliding);
   std::cout << fmt::format("  max overlap         {:.3g} R\n", max_overlap / o.radius);
   std::cout << fmt::format("  energy              kinetic {:.4g} J, elastic {:.4g} J\n", kinetic.total(), elastic.total());
-  std::cout << fmt::format("  neighbour rebuilds  {}\n", engine.neighbors().build_count());
+  std::cout << fmt::format("  neighbour rebuilds  {}\n", engine.neighbor_builds());
   std::cout << fmt::format("  wall time           {:.2f} s ({:.3g} particle-steps/s)\n", wall_seconds, throughput);
 }
 

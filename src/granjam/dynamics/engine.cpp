@@ -79,6 +79,7 @@ void Engine<D>::rebuild_neighbors() {
   neighbors_ = std::move(fresh);
   histories_ = std::move(carried);
   slots_.assign(neighbors_.pair_count(), ContactSlot<D>{});
+  ++neighbor_builds_;
 }
 
 template <int D>

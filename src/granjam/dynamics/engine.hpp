@@ -83,6 +83,8 @@ class Engine {
   void set_time_step(double dt);
 
   const VerletList<D>& neighbors() const { return neighbors_; }
+  /// Neighbour-list builds so far, the first one included.
+  std::uint64_t neighbor_builds() const { return neighbor_builds_; }
   const std::vector<ContactSlot<D>>& slots() const { return slots_; }
   const std::vector<TangentialHistory<D>>& histories() const { return histories_; }
   /// Grain–wall state of grain p and wall w.
@@ -105,6 +107,7 @@ class Engine {
   std::vector<WallContact<D>> wall_contacts_;
   double time_ = 0.0;
   std::uint64_t step_ = 0;
+  std::uint64_t neighbor_builds_ = 0;
 };
 
 extern template class Engine<2>;

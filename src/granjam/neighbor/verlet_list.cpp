@@ -46,7 +46,7 @@ void VerletList<D>::build(const std::vector<Vec<D>>& position, const std::vector
   reference_reduced_.resize(n);
   for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < D; ++k) reference_reduced_[i][k] = position[i][k] / reference_lengths_[k];
-  ++builds_;
+  built_ = true;
 }
 
 template <int D>
@@ -143,7 +143,7 @@ void VerletList<D>::build_incidence() {
 
 template <int D>
 bool VerletList<D>::needs_rebuild(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box) const {
-  if (builds_ == 0 || position.size() != reference_reduced_.size()) return true;
+  if (!built_ || position.size() != reference_reduced_.size()) return true;
   double stretch = 1e300;
   for (int k = 0; k < D; ++k) stretch = std::fmin(stretch, box.lengths()[k] / reference_lengths_[k]);
   double max_disp2 = 0.0;

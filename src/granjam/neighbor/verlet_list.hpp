@@ -36,7 +36,6 @@ class VerletList {
   std::int64_t incident(std::size_t k) const { return incident_[k]; }
 
   double cutoff() const { return cutoff_; }
-  std::uint64_t build_count() const { return builds_; }
 
  private:
   void build_rows_cells(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box);
@@ -51,7 +50,7 @@ class VerletList {
   std::vector<Vec<D>> reference_reduced_;  // x / L at the build
   Vec<D> reference_lengths_{};
   double cutoff_ = 0.0, contact_range_ = 0.0;
-  std::uint64_t builds_ = 0;
+  bool built_ = false;
 };
 
 /// Brute-force O(N^2) list of the same pairs, the oracle of the tests.
