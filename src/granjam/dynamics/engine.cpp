@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "granjam/contact/contact_kinematics.hpp"
 #include "granjam/contact/restitution_map.hpp"
 #include "granjam/material/validate.hpp"
 #include "granjam/util/errors.hpp"
@@ -108,22 +109,16 @@ void Engine<D>::compute_forces() {
       histories_[s] = TangentialHistory<D>{};
       continue;
     }
-    const double dist = std::sqrt(dist2);
-    ContactKinematics<D> k;
-    k.overlap = reach - dist;
+    PairArms arms;
+    const ContactKinematics<D> k = pair_contact_kinematics<D>(
+        dx, box_.affine_velocity(dx), GrainView<D>{v[i], w[i], radius[i], mass[i]},
+        GrainView<D>{v[j], w[j], radius[j], mass[j]}, arms);
     if (!(k.overlap < overlap_limit * std::fmin(radius[i], radius[j]))) runaway = true;
-    k.normal = dx * (1.0 / dist);
-    const double arm_i = radius[i] - 0.5 * k.overlap, arm_j = radius[j] - 0.5 * k.overlap;
-    k.radius_eff = effective_harmonic(radius[i], radius[j]);
-    k.mass_eff = effective_harmonic(mass[i], mass[j]);
-    // Surface velocity of j relative to i at the contact point, with the image velocity edot . r.
-    k.relative_velocity = v[j] - v[i] + box_.affine_velocity(dx) - cross(arm_i * w[i] + arm_j * w[j], k.normal);
-    if constexpr (D == 3) k.twist_rate = 0.5 * dot(w[i] + w[j], k.normal);
     const ContactForce<D> f = hertz_mindlin_contact(pair_law_, k, dt, histories_[s]);
     const auto n_cross_ft = cross(k.normal, f.tangential_force);
     slot.force_on_first = f.tangential_force - f.normal_force * k.normal;
-    slot.torque_on_first = arm_i * n_cross_ft;
-    slot.torque_on_second = arm_j * n_cross_ft;
+    slot.torque_on_first = arms.first * n_cross_ft;
+    slot.torque_on_second = arms.second * n_cross_ft;
     slot.normal_force = f.normal_force;
     slot.overlap = k.overlap;
     slot.sliding = f.sliding;
@@ -172,14 +167,11 @@ void Engine<D>::compute_forces() {
         continue;
       }
       if (!(overlap < overlap_limit * radius[p])) wall_runaway = true;
-      ContactKinematics<D> k;
-      k.overlap = overlap;
-      k.normal[wall.axis] = -wall.side;  // from the grain towards the wall
-      const double arm = radius[p] - overlap;  // the contact point lies on the wall plane
-      k.radius_eff = radius[p];
-      k.mass_eff = mass[p];
-      k.relative_velocity = -v[p] - cross(arm * w[p], k.normal);
-      if constexpr (D == 3) k.twist_rate = 0.5 * dot(w[p], k.normal);
+      Vec<D> normal{};
+      normal[wall.axis] = -wall.side;  // from the grain towards the wall
+      double arm = 0.0;
+      const ContactKinematics<D> k =
+          wall_contact_kinematics<D>(normal, overlap, GrainView<D>{v[p], w[p], radius[p], mass[p]}, arm);
       const ContactForce<D> f = hertz_mindlin_contact(wall_law_, k, dt, c.history);
       c.force = f.tangential_force - f.normal_force * k.normal;
       c.torque = arm * cross(k.normal, f.tangential_force);

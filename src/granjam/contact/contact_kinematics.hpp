@@ -1,0 +1,62 @@
+// Kinematics of a grain–grain or grain–wall contact from the grains' state: the input of the
+// contact law (hertz_mindlin.hpp). One routine, used by the engine and by the tests.
+#pragma once
+
+#include "granjam/contact/hertz_mindlin.hpp"
+#include "granjam/geometry/vec.hpp"
+
+namespace granjam {
+
+/// Grain state needed for a contact.
+template <int D>
+struct GrainView {
+  Vec<D> velocity{};
+  Angular<D> angular_velocity{};
+  double radius = 0.0;
+  double mass = 0.0;
+};
+
+/// Lever arms of the grain–grain contact forces: R - delta/2 from each centre to the contact
+/// point (the same point seen from both grains).
+struct PairArms {
+  double first = 0.0;
+  double second = 0.0;
+};
+
+/// Pair (i, j) with minimum-image separation r = x_j - x_i (|r| < R_i + R_j) and the affine
+/// (image) velocity edot . r of the box flow. Relative surface velocity at the contact point:
+///   v_rel = v_j - v_i + edot . r - (a_i omega_i + a_j omega_j) x n,   a = R - delta/2.
+template <int D>
+ContactKinematics<D> pair_contact_kinematics(const Vec<D>& r, const Vec<D>& image_velocity, const GrainView<D>& i,
+                                             const GrainView<D>& j, PairArms& arms) {
+  ContactKinematics<D> k;
+  const double dist = norm(r);
+  k.overlap = i.radius + j.radius - dist;
+  k.normal = r * (1.0 / dist);
+  arms.first = i.radius - 0.5 * k.overlap;
+  arms.second = j.radius - 0.5 * k.overlap;
+  k.radius_eff = effective_harmonic(i.radius, j.radius);
+  k.mass_eff = effective_harmonic(i.mass, j.mass);
+  k.relative_velocity = j.velocity - i.velocity + image_velocity -
+                        cross(arms.first * i.angular_velocity + arms.second * j.angular_velocity, k.normal);
+  if constexpr (D == 3) k.twist_rate = 0.5 * dot(i.angular_velocity + j.angular_velocity, k.normal);
+  return k;
+}
+
+/// Grain on a static rigid wall: `normal` points from the grain to the wall, the lever arm is
+/// R - delta (the contact point lies on the wall plane), R* = R, m* = m.
+template <int D>
+ContactKinematics<D> wall_contact_kinematics(const Vec<D>& normal, double overlap, const GrainView<D>& g,
+                                             double& arm) {
+  ContactKinematics<D> k;
+  k.overlap = overlap;
+  k.normal = normal;
+  arm = g.radius - overlap;
+  k.radius_eff = g.radius;
+  k.mass_eff = g.mass;
+  k.relative_velocity = -g.velocity - cross(arm * g.angular_velocity, normal);
+  if constexpr (D == 3) k.twist_rate = 0.5 * dot(g.angular_velocity, normal);
+  return k;
+}
+
+}  // namespace granjam
