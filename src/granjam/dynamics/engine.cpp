@@ -12,6 +12,9 @@
 
 namespace granjam {
 
+// Loops shorter than this run on one thread: below it, starting a team costs more than it saves.
+constexpr std::size_t kParallelThreshold = 256;
+
 void validate(const EngineSettings& s) {
   validate_material(s.material, "--youngs-modulus", "--poisson", "--density");
   require_friction("--mu", s.friction);
@@ -96,7 +99,7 @@ void Engine<D>::compute_forces() {
   bool runaway = false;
 
   // 1. Every listed pair once, into its own slot.
-#pragma omp parallel for schedule(static) reduction(|| : runaway)
+#pragma omp parallel for schedule(static) reduction(|| : runaway) if (m > kParallelThreshold)
   for (std::size_t s = 0; s < m; ++s) {
     const int i = neighbors_.first(s), j = neighbors_.second(s);
     ContactSlot<D>& slot = slots_[s];
@@ -142,7 +145,7 @@ void Engine<D>::compute_forces() {
   const std::size_t n_walls = walls_.size();
   const double gamma_b = settings_.background_damping;
   bool wall_runaway = false;
-#pragma omp parallel for schedule(static) reduction(|| : wall_runaway)
+#pragma omp parallel for schedule(static) reduction(|| : wall_runaway) if (n > kParallelThreshold)
   for (std::size_t p = 0; p < n; ++p) {
     Vec<D> force{};
     Angular<D> torque{};
@@ -198,7 +201,7 @@ template <int D>
 void Engine<D>::kick(double half_dt) {
   auto& p = particles_;
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     p.velocity[i] += (half_dt * p.inverse_mass[i]) * p.force[i];
     p.angular_velocity[i] += (half_dt * p.inverse_inertia[i]) * p.torque[i];
@@ -213,7 +216,7 @@ void Engine<D>::drift(double dt) {
   bool deforming = false;
   for (int k = 0; k < D; ++k) deforming = deforming || stretch[k] != 1.0;
   if (deforming) box_.scale_lengths(stretch);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     Vec<D> xi = p.position[i] + dt * p.velocity[i];
     if (deforming) xi = hadamard(xi, stretch);  // affine remap: x -> x L(t+dt)/L(t)

@@ -149,7 +149,7 @@ bool VerletList<D>::needs_rebuild(const std::vector<Vec<D>>& position, const Per
   double max_disp2 = 0.0;
   bool finite = true;
   const std::size_t n = position.size();
-#pragma omp parallel for schedule(static) reduction(max : max_disp2) reduction(&& : finite)
+#pragma omp parallel for schedule(static) reduction(max : max_disp2) reduction(&& : finite) if (n > 256)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec<D> d = box.minimum_image(position[i] - hadamard(reference_reduced_[i], box.lengths()));
     const double d2 = dot(d, d);
