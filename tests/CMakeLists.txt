@@ -13,3 +13,6 @@ granjam_test(test_neighbor_list unit unit/test_neighbor_list.cpp)
 granjam_test(test_impacts physics physics/test_impacts.cpp)
 granjam_test(test_conservation physics physics/test_conservation.cpp)
 granjam_test(test_determinism physics physics/test_determinism.cpp)
+
+add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:granjam>)
+set_tests_properties(cli_contract PROPERTIES LABELS cli)

@@ -57,16 +57,15 @@ CLI::Option* add_friction_option(CLI::App& app, double& mu, const std::string& d
       ->type_name("MU");
 }
 
-void add_threads_option(CLI::App& app, int& threads) {
-  app.add_option("--threads", threads, "OpenMP threads (default: all cores); results do not depend on it")
-      ->check(CLI::PositiveNumber);
+void add_threads_option(CLI::App& app, std::optional<int>& threads) {
+  app.add_option("--threads", threads, "OpenMP threads (default: all cores); results do not depend on it");
 }
 
-void apply_threads(int threads) {
+void apply_threads(const std::optional<int>& threads) {
+  if (!threads) return;
+  if (*threads < 1) throw InputError("--threads", "must be at least 1 (got " + std::to_string(*threads) + ")");
 #ifdef _OPENMP
-  if (threads > 0) omp_set_num_threads(threads);
-#else
-  (void)threads;
+  omp_set_num_threads(*threads);
 #endif
 }
 

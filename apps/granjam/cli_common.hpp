@@ -27,8 +27,9 @@ struct MaterialOptions {
 CLI::Option* add_friction_option(CLI::App& app, double& mu, const std::string& description);
 
 /// Adds --threads (OpenMP threads; default: all available) and applies it after parsing.
-void add_threads_option(CLI::App& app, int& threads);
-void apply_threads(int threads);
+void add_threads_option(CLI::App& app, std::optional<int>& threads);
+/// Throws InputError("--threads") for a count below 1.
+void apply_threads(const std::optional<int>& threads);
 
 /// JSON has no infinity: friction inf is written as the string "inf".
 nlohmann::json friction_json(double mu);

@@ -23,7 +23,7 @@ namespace {
 struct SimulateOptions {
   MaterialOptions material;
   int dim = 3;
-  std::size_t n = 1000;
+  long long n = 1000;  // signed, so that a negative count is reported rather than wrapped
   double radius = kDefaultRadius;
   double mu = 0.3;
   double restitution = 0.5;
@@ -34,7 +34,7 @@ struct SimulateOptions {
   std::uint64_t seed = 1;
   std::optional<double> time_step;
   double background_damping = 0.0;
-  int threads = 0;
+  std::optional<int> threads;
   bool json = false;
   bool quiet = false;
 };
@@ -47,7 +47,9 @@ void run(const SimulateOptions& o) {
   if (!(o.phi_final > 0.0 && o.phi_final < 1.0))
     throw InputError("--phi-final", fmt::format("must lie in (0, 1) (got {})", o.phi_final));
   if (o.steps < 1) throw InputError("--steps", "must be at least 1");
-  GasState<D> gas = random_gas<D>(o.n, o.radius, material.density, o.phi_init, o.seed);
+  if (o.n < 2) throw InputError("--n", fmt::format("must be at least 2 (got {})", o.n));
+  const auto n = static_cast<std::size_t>(o.n);
+  GasState<D> gas = random_gas<D>(n, o.radius, material.density, o.phi_init, o.seed);
   std::mt19937_64 rng(o.seed ^ 0x9E3779B97F4A7C15ull);
   randomize_velocities(gas.particles, o.speed, rng);
 
@@ -99,8 +101,8 @@ void run(const SimulateOptions& o) {
   const Stress<D> sigma = stress(engine);
   const KineticEnergy kinetic = kinetic_energy(engine.particles());
   const ElasticEnergy elastic = elastic_energy(engine);
-  const double throughput = static_cast<double>(o.n) * o.steps / wall_seconds;
-  const double contacts_per_grain = 2.0 * contacts / static_cast<double>(o.n);
+  const double throughput = static_cast<double>(n) * o.steps / wall_seconds;
+  const double contacts_per_grain = 2.0 * contacts / static_cast<double>(n);
 
   if (o.json) {
     print_json({{"dim", D},

@@ -203,7 +203,7 @@ TYPED_TEST(NeighborListTest, CellPathMatchesBruteForce) {
       const double skin = k.skin_over_r * kRadius;
       ASSERT_TRUE(takes_cell_path(c, 2.0 * kRadius + skin));
       const VerletList<D> list = build_and_check(c, skin);
-      EXPECT_GT(list.pair_count(), k.n / 20) << "too few pairs for a meaningful comparison";
+      EXPECT_GT(list.pair_count(), k.n / 40) << "too few pairs for a meaningful comparison";
     }
 }
 

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Command-line contract of granjam: bad input gives one line on stderr naming the parameter,
+# exit code 2 and nothing on stdout; a blow-up exits with 3 naming the step; JSON output parses
+# (mu = inf written as "inf", never as a bare Infinity).
+# Usage: test_cli.sh PATH/TO/granjam
+set -u
+granjam=$1
+python=/usr/bin/python3
+passed=0
+failed=0
+out=$(mktemp)
+err=$(mktemp)
+trap 'rm -f "$out" "$err"' EXIT
+
+fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
+
+# expect_error CODE NEEDLE ARGS...: exit code CODE, one stderr line containing NEEDLE, empty stdout.
+expect_error() {
+  local code=$1 needle=$2
+  shift 2
+  "$granjam" "$@" >"$out" 2>"$err"
+  local rc=$?
+  if [ "$rc" -ne "$code" ]; then fail "'$*' exited $rc, expected $code ($(head -c 300 "$err"))"; return; fi
+  if [ "$(wc -l <"$err")" -ne 1 ]; then fail "'$*' printed $(wc -l <"$err") lines on stderr"; return; fi
+  if ! grep -q -F -- "$needle" "$err"; then fail "'$*' message lacks '$needle': $(cat "$err")"; return; fi
+  if [ -s "$out" ]; then fail "'$*' wrote to stdout on error"; return; fi
+  passed=$((passed + 1))
+}
+
+expect_error 2 "--radius" impact --radius -1
+expect_error 2 "--radius2" impact --radius2 0
+expect_error 2 "--radius" impact --radius abc
+expect_error 2 "--poisson" impact --poisson 0.5
+expect_error 2 "--poisson" impact --poisson -1
+expect_error 2 "--mu" impact --mu -0.1
+expect_error 2 "--mu" impact --mu nan
+expect_error 2 "--mu" simulate --mu banana
+expect_error 2 "--restitution" impact --restitution 0
+expect_error 2 "--restitution" impact --restitution 1.01
+expect_error 2 "--youngs-modulus" impact --youngs-modulus -5e9
+expect_error 2 "--density" impact --density 0
+expect_error 2 "--normal-velocity" impact --normal-velocity -1
+expect_error 2 "--dim" impact --dim 4
+expect_error 2 "--angular-velocity" impact --dim 2 --angular-velocity 1 2 3
+expect_error 2 "--bogus" impact --bogus 3
+expect_error 2 "--n" simulate --n 1
+expect_error 2 "--n" simulate --n -5
+expect_error 2 "--threads" simulate --threads 0
+expect_error 2 "--phi-init" simulate --phi-init 0.9
+expect_error 2 "--time-step" simulate --time-step -1e-9
+expect_error 2 "--youngs-modulus" impact --youngs-modulus 1e9 --shear-modulus 1e9
+expect_error 2 "subcommand" nosuchcommand
+# A blow-up names the step and the time step to change.
+expect_error 3 "--time-step" simulate --n 300 --time-step 2e-6 --speed 1 --quiet
+expect_error 3 "step" simulate --n 300 --time-step 2e-6 --speed 1 --quiet
+
+# JSON that a strict parser reads, with mu = inf as a string.
+if "$granjam" impact --mu inf --tangential-velocity 0.5 --json >"$out" 2>"$err" &&
+  "$python" -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["mu"]=="inf", d["mu"]; assert len(d["velocity_after"])==3' "$out"; then
+  passed=$((passed + 1))
+else
+  fail "impact --mu inf --json: $(cat "$err") $(head -c 300 "$out")"
+fi
+if "$granjam" simulate --n 200 --steps 200 --json --quiet >"$out" 2>"$err" &&
+  "$python" -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["n"]==200 and d["steps"]==200' "$out"; then
+  passed=$((passed + 1))
+else
+  fail "simulate --json: $(cat "$err") $(head -c 300 "$out")"
+fi
+# The same seed gives the same bits; another thread count too.
+a=$("$granjam" simulate --n 400 --steps 300 --json --quiet --threads 1 | grep -v -E 'wall_seconds|per_second')
+b=$("$granjam" simulate --n 400 --steps 300 --json --quiet --threads 2 | grep -v -E 'wall_seconds|per_second')
+if [ "$a" = "$b" ] && [ -n "$a" ]; then passed=$((passed + 1)); else fail "simulate differs between 1 and 2 threads"; fi
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
