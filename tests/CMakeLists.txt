@@ -4,7 +4,10 @@ include(GoogleTest)
 function(granjam_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE granjam_core GTest::gtest GTest::gtest_main granjam_warnings)
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  # One OpenMP thread per test process: ctest runs tests side by side, and spinning OpenMP teams
+  # on an oversubscribed 2-core machine slow down by orders of magnitude. Tests that need more
+  # threads (determinism) set them explicitly.
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT OMP_NUM_THREADS=1 DISCOVERY_TIMEOUT 60)
 endfunction()
 
 granjam_test(test_contact_law unit unit/test_contact_law.cpp)
@@ -13,6 +16,7 @@ granjam_test(test_neighbor_list unit unit/test_neighbor_list.cpp)
 granjam_test(test_impacts physics physics/test_impacts.cpp)
 granjam_test(test_conservation physics physics/test_conservation.cpp)
 granjam_test(test_determinism physics physics/test_determinism.cpp)
+granjam_test(test_engine_rules physics physics/test_engine_rules.cpp)
 
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:granjam>)
 set_tests_properties(cli_contract PROPERTIES LABELS cli)
