@@ -30,6 +30,8 @@ add_library(granjam_core
   src/granjam/dynamics/time_step_advisor.cpp
   src/granjam/dynamics/impact.cpp
   src/granjam/setup/random_gas.cpp
+  src/granjam/io/lammps_data.cpp
+  src/granjam/io/atomic_file.cpp
 )
 target_include_directories(granjam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(granjam_core PUBLIC fmt::fmt PRIVATE granjam_warnings)

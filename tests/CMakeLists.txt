@@ -20,3 +20,4 @@ granjam_test(test_engine_rules physics physics/test_engine_rules.cpp)
 
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:granjam>)
 set_tests_properties(cli_contract PROPERTIES LABELS cli)
+granjam_test(test_lammps_data unit unit/test_lammps_data.cpp)

@@ -1,0 +1,2 @@
+// Atomic file writes: placeholder, being written.
+#pragma once

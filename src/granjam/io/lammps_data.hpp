@@ -1,0 +1,2 @@
+// LAMMPS data files (atom_style sphere): placeholder, being written.
+#pragma once
