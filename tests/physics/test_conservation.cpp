@@ -266,7 +266,10 @@ TEST(EnergyConservation, UndampedFrictionlessGasIsSecondOrder) {
 
 // Dissipation: with restitution 0.8 and Coulomb friction 0.5, every contact force does negative
 // work (or stores it in the Mindlin spring), so the total energy kinetic + Hertz + Mindlin never
-// rises from one step to the next by more than 1e-9 of itself, while it falls overall.
+// rises from one step to the next by more than 1e-9 of itself, while it falls overall. (The
+// O(dt^2) wobble of the measured Verlet energy, up to 4e-7 per step in the undamped frictionless gas,
+// is outweighed by the dissipation: the same gas with friction alone or damping alone never
+// shows a single rise.)
 TEST(EnergyConservation, FrictionalDampedGasOnlyDissipates) {
   GasSpec g;
   g.n = 1000;

@@ -96,23 +96,35 @@ TEST(MindlinTangential, InfiniteFrictionNeverSlides) {
   EXPECT_GT(norm(history.elastic_force), 100.0 * fn);
 }
 
-TEST(MindlinTangential, CoulombCapBoundsTheTotalForceAndResetsTheSpring) {
+TEST(MindlinTangential, CoulombCapBoundsTheTotalForce) {
   const double mu = 0.3, overlap = 1e-7, dt = 1e-8;
-  const auto p = law(mu, 0.4);
   TangentialHistory<3> history;
   ContactForce<3> f;
   for (int step = 0; step < 500; ++step) {
-    f = hertz_mindlin_contact(p, contact<3>(overlap, slip(0.5, 0.1)), dt, history);
+    f = hertz_mindlin_contact(law(mu, 0.4), contact<3>(overlap, slip(0.5, 0.1)), dt, history);
     EXPECT_LE(norm(f.tangential_force), mu * f.normal_force * (1 + 1e-14));
+    // the spring carries at most the cap, along the same direction as the force
+    EXPECT_LE(norm(history.elastic_force), norm(f.tangential_force) * (1 + 1e-14));
   }
   ASSERT_TRUE(f.sliding);
   EXPECT_NEAR(norm(f.tangential_force), mu * f.normal_force, 1e-12 * f.normal_force);
-  // The spring sits at the cap: a small reversal lowers the force by k_t dxi at once
-  // (no memory of the slip beyond the cap).
+  EXPECT_NEAR(dot(history.elastic_force, f.tangential_force),
+              norm(history.elastic_force) * norm(f.tangential_force), 1e-12 * mu * mu * f.normal_force * f.normal_force);
+}
+
+TEST(MindlinTangential, SlidingResetsTheSpringToTheCap) {
+  // Undamped: after sliding the spring sits at the cap, so a small reversal lowers the force by
+  // k_t dxi at once (no memory of the slip beyond the cap).
+  const double mu = 0.3, overlap = 1e-7, dt = 1e-8;
+  TangentialHistory<3> history;
+  ContactForce<3> f;
+  for (int step = 0; step < 500; ++step) f = hertz_mindlin_contact(law(mu), contact<3>(overlap, slip(0.5, 0.1)), dt, history);
+  ASSERT_TRUE(f.sliding);
   const double fn = f.normal_force;
+  EXPECT_NEAR(norm(history.elastic_force), mu * fn, 1e-12 * mu * fn);
   const Vec<3> before = f.tangential_force;
   const Vec<3> back = slip(-0.5e-3, -0.1e-3);
-  const auto g = hertz_mindlin_contact(law(mu, 0.0), contact<3>(overlap, back), dt, history);
+  const auto g = hertz_mindlin_contact(law(mu), contact<3>(overlap, back), dt, history);
   const double k_t = 8.0 * kGlass.shear * std::sqrt(kRadiusEff * overlap);
   const Vec<3> expected = before + (k_t * dt) * back;
   EXPECT_FALSE(g.sliding);

@@ -313,7 +313,7 @@ TYPED_TEST(NeighborListTest, RebuildCriterion) {
   const double cutoff = list.cutoff(), range = 2.0 * kRadius;
   EXPECT_FALSE(list.needs_rebuild(c.position, c.box));
 
-  // Peculiar displacement of one grain (across the boundary for grain 0 when it wraps).
+  // Peculiar displacement of one grain along the last axis (wrapped back into the box).
   auto displaced = [&](double d, const PeriodicBox<D>& box, std::vector<Vec<D>> x) {
     x[5][D - 1] += d;
     x[5] = box.wrap(x[5]);
@@ -380,8 +380,8 @@ Engine<D> make_gas(std::size_t n, double phi, double speed, double strain_rate_s
 // In a box compressed anisotropically by 3-13 % per axis, every touching pair is in the
 // engine's list at every checked moment (and carries a force: its slot has a positive overlap),
 // the list was rebuilt along the way, and touching pairs across the periodic boundary occur
-// and are listed. The thermal speed is low (0.1 m/s) so that the affine compression, not the
-// peculiar motion, is what makes the list go stale.
+// and are listed. (Collisions set off by the compression move grains far enough to trigger
+// rebuilds on their own here; EngineRebuildsOnCompressionAlone isolates the stretch term.)
 TYPED_TEST(NeighborListTest, EngineListsEveryTouchingPairInADeformingBox) {
   constexpr int D = TypeParam::value;
   const double edot_max = 8e3;  // [1/s]
@@ -419,6 +419,61 @@ TYPED_TEST(NeighborListTest, EngineListsEveryTouchingPairInADeformingBox) {
   std::cout << "[ info ] " << D << "D: " << engine.neighbor_builds() << " builds, " << touching_seen
             << " touching pairs checked (" << crossing_seen << " across the boundary), box shrank to "
             << engine.box().lengths()[0] / l0[0] << " of L0 on axis 0\n";
+}
+
+/// Grains at rest on a simple cubic (square) lattice of spacing `spacing`, side^D of them.
+template <int D>
+Engine<D> make_lattice(int side, double spacing, double edot_max) {
+  const Material glass = Material::glass();
+  Particles<D> p;
+  int count = 1;
+  for (int k = 0; k < D; ++k) count *= side;
+  for (int c = 0; c < count; ++c) {
+    Vec<D> x;
+    int code = c;
+    for (int k = 0; k < D; ++k) {
+      x[k] = spacing * (code % side + 0.5);
+      code /= side;
+    }
+    p.add(x, kRadius, glass.density);
+  }
+  EngineSettings s;
+  s.material = glass;
+  s.time_step = advise_time_step(glass, kRadius, edot_max * spacing, 0.0).time_step;
+  return Engine<D>(s, PeriodicBox<D>(uniform_lengths<D>(side * spacing)), std::move(p));
+}
+
+// Compression alone must trigger the rebuild: grains at rest on a lattice of spacing 2.3 R,
+// beyond the cutoff 2.2 R, so no pair is listed at first and no grain moves relative to the
+// affine flow. Axis 0 is compressed while axis 1 expands: the rebuild criterion must use the
+// smallest stretch. The axis-0 neighbours touch once lambda_0 < 2/2.3; every touching pair
+// has to be listed by then (the run stops at lambda_0 = 0.86, before the straight rows jam).
+TYPED_TEST(NeighborListTest, EngineRebuildsOnCompressionAlone) {
+  constexpr int D = TypeParam::value;
+  const double edot = 8e3;
+  Engine<D> engine = make_lattice<D>(D == 3 ? 10 : 20, 2.3 * kRadius, edot);
+  ASSERT_EQ(engine.neighbors().pair_count(), 0u);
+  Vec<D> rate{};
+  rate[0] = -edot;
+  rate[1] = 0.5 * edot;
+  engine.box().set_strain_rate(rate);
+  const double l0 = engine.box().lengths()[0];
+  std::size_t touching_seen = 0;
+  while (engine.box().lengths()[0] > 0.86 * l0) {  // contact at 2 / 2.3 = 0.87; the rows jam soon after
+    engine.run(50);
+    const auto& p = engine.particles();
+    Pairs listed = listed_pairs(engine.neighbors());
+    std::sort(listed.begin(), listed.end());
+    const Pairs touching = all_pairs_within(p.position, engine.box(), 2.0 * kRadius);
+    for (const auto& pair : touching)
+      ASSERT_TRUE(std::binary_search(listed.begin(), listed.end(), pair))
+          << "touching pair (" << pair.first << "," << pair.second << ") missing at lambda_0 = "
+          << engine.box().lengths()[0] / l0;
+    EXPECT_EQ(touching_pairs(engine), touching.size());
+    touching_seen += touching.size();
+  }
+  EXPECT_GT(engine.neighbor_builds(), 1u);
+  EXPECT_GT(touching_seen, 0u) << "the lattice was not compressed into contact";
 }
 
 }  // namespace

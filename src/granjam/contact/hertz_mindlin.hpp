@@ -120,14 +120,17 @@ ContactForce<D> hertz_mindlin_contact(const ContactLawParams& p, const ContactKi
   const double tangential_stiffness = 8.0 * p.shear_eff * contact_scale;
   Vec<D> elastic = carry_tangential_history(history, k, dt) + (tangential_stiffness * dt) * slip_velocity;
   Vec<D> total = elastic + (normal_damping * p.tangential_damping_ratio) * slip_velocity;
-  // (M7) Coulomb: |F_t| <= mu F_n on the total tangential force; when sliding the force is the
-  // cap along the trial direction and the spring is reset to it (no damping while sliding).
+  // (M7) Coulomb: |F_t| <= mu F_n on the total tangential force. When sliding, the total is
+  // scaled onto the cap along the trial direction and the spring by the same factor, so the
+  // spring never gains the damping part's share (setting F_e to the capped total would store
+  // energy no work paid for). Without damping the spring is exactly the cap.
   if (p.coulomb_limited) {
     const double cap = p.friction * out.normal_force;
     const double trial = norm(total);
     if (trial > cap) {
-      total = trial > 0.0 ? total * (cap / trial) : Vec<D>{};
-      elastic = total;
+      const double scale = trial > 0.0 ? cap / trial : 0.0;
+      total *= scale;
+      elastic *= scale;
       out.sliding = true;
     }
   }

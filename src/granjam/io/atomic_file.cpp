@@ -1,1 +1,156 @@
-// placeholder
+#include "granjam/io/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <streambuf>
+
+#include <fmt/format.h>
+
+namespace granjam::io {
+namespace {
+
+std::string error_text(int err) { return std::strerror(err); }
+
+[[noreturn]] void fail(const std::string& path, const std::string& what, int err) {
+  throw std::runtime_error(fmt::format("cannot write '{}': {}: {}", path, what, error_text(err)));
+}
+
+/// Output buffer over a POSIX file descriptor. A failed write(2) is remembered (errno) and makes
+/// every later output fail, so the stream goes bad and stays bad.
+class FdStreamBuf : public std::streambuf {
+ public:
+  explicit FdStreamBuf(int fd) : fd_(fd) { setp(buffer_.data(), buffer_.data() + buffer_.size()); }
+  FdStreamBuf(const FdStreamBuf&) = delete;
+  FdStreamBuf& operator=(const FdStreamBuf&) = delete;
+
+  /// errno of the first failed write, 0 if none.
+  int error() const { return error_; }
+
+ protected:
+  int_type overflow(int_type ch) override {
+    if (!drain()) return traits_type::eof();
+    if (!traits_type::eq_int_type(ch, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(ch);
+      pbump(1);
+    }
+    return traits_type::not_eof(ch);
+  }
+  int sync() override { return drain() ? 0 : -1; }
+
+ private:
+  bool drain() {
+    if (error_ != 0) return false;
+    const char* p = pbase();
+    std::size_t left = static_cast<std::size_t>(pptr() - pbase());
+    while (left > 0) {
+      const ssize_t n = ::write(fd_, p, left);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        error_ = errno;
+        return false;
+      }
+      if (n == 0) {  // no progress on a regular file: treat as an I/O error rather than spin
+        error_ = EIO;
+        return false;
+      }
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+    setp(buffer_.data(), buffer_.data() + buffer_.size());
+    return true;
+  }
+
+  int fd_;
+  int error_ = 0;
+  std::array<char, 1 << 16> buffer_{};
+};
+
+/// Owns the temporary file until it has been renamed: closes and unlinks it otherwise.
+class TemporaryFile {
+ public:
+  TemporaryFile(int fd, std::string name) : fd_(fd), name_(std::move(name)) {}
+  TemporaryFile(const TemporaryFile&) = delete;
+  TemporaryFile& operator=(const TemporaryFile&) = delete;
+  ~TemporaryFile() {
+    if (fd_ >= 0) ::close(fd_);
+    if (!committed_) ::unlink(name_.c_str());
+  }
+
+  int fd() const { return fd_; }
+  const std::string& name() const { return name_; }
+  /// Closes the descriptor; returns errno of a failed close, 0 on success.
+  int close() {
+    const int fd = fd_;
+    fd_ = -1;
+    return ::close(fd) == 0 ? 0 : errno;
+  }
+  void commit() { committed_ = true; }
+
+ private:
+  int fd_;
+  std::string name_;
+  bool committed_ = false;
+};
+
+std::string directory_of(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  return path.substr(0, slash);
+}
+
+/// fsync of the directory that holds the new name. Best effort: some file systems refuse to
+/// fsync a directory (EINVAL), and the file content itself is already on disk.
+void sync_directory(const std::string& path) {
+  const int dfd = ::open(directory_of(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd < 0) return;
+  (void)::fsync(dfd);
+  ::close(dfd);
+}
+
+std::atomic<unsigned long long> temp_counter{0};
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+  if (path.empty()) throw std::runtime_error("cannot write '': empty file name");
+  if (path.back() == '/') fail(path, "not a file name", EISDIR);
+
+  // Create the temporary file exclusively; a name taken by a stale temporary is skipped.
+  int fd = -1;
+  std::string temp;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    temp = fmt::format("{}.tmp.{}.{}", path, static_cast<long>(::getpid()), temp_counter.fetch_add(1));
+    fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0 || errno != EEXIST) break;
+  }
+  if (fd < 0) fail(path, fmt::format("cannot create temporary file '{}'", temp), errno);
+  TemporaryFile file(fd, temp);
+
+  {
+    FdStreamBuf buffer(file.fd());
+    std::ostream out(&buffer);
+    writer(out);  // an exception leaves through here; ~TemporaryFile removes the file
+    out.flush();
+    if (buffer.error() != 0) fail(path, fmt::format("writing '{}'", temp), buffer.error());
+    if (!out) fail(path, fmt::format("writing '{}'", temp), EIO);
+  }
+  while (::fsync(file.fd()) != 0) {
+    if (errno != EINTR) fail(path, fmt::format("fsync of '{}'", temp), errno);
+  }
+  if (const int err = file.close(); err != 0) fail(path, fmt::format("closing '{}'", temp), err);
+  if (std::rename(temp.c_str(), path.c_str()) != 0)
+    fail(path, fmt::format("renaming '{}' onto it", temp), errno);
+  file.commit();
+  sync_directory(path);
+}
+
+}  // namespace granjam::io
