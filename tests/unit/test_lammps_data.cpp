@@ -13,6 +13,9 @@
 //   * When LAMMPS (`lmp`) is on PATH: LAMMPS reads granjam's files (3D and 2D), reports the same
 //     total mass (sphere masses also in 2D), and its own write_data output reads back with the
 //     same positions and radii.
+//
+// The suites are named lammps_data and lammps_atomic_file so that `ctest -R lammps` (a
+// case-sensitive match on "Suite.Test") selects all of them.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -91,7 +94,7 @@ std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 // ---------------------------------------------------------------------------------------------
 // Atomic writes
 
-TEST(AtomicFile, WritesAndReplacesContent) {
+TEST(lammps_atomic_file, WritesAndReplacesContent) {
   TempDir dir;
   const std::string path = dir.file("out.txt");
   io::write_file_atomically(path, [](std::ostream& os) { os << "first\n"; });
@@ -105,7 +108,7 @@ TEST(AtomicFile, WritesAndReplacesContent) {
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"out.txt"}) << "temporary files left behind";
 }
 
-TEST(AtomicFile, ThrowingWriterLeavesOldFileAndNoTemporary) {
+TEST(lammps_atomic_file, ThrowingWriterLeavesOldFileAndNoTemporary) {
   TempDir dir;
   const std::string path = dir.file("out.txt");
   write_text(path, "old content\n");
@@ -125,7 +128,7 @@ TEST(AtomicFile, ThrowingWriterLeavesOldFileAndNoTemporary) {
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"out.txt"});
 }
 
-TEST(AtomicFile, MissingDirectoryIsAOneLineRuntimeError) {
+TEST(lammps_atomic_file, MissingDirectoryIsAOneLineRuntimeError) {
   TempDir dir;
   const std::string path = dir.file("no_such_dir/out.txt");
   try {
@@ -206,10 +209,19 @@ void check_round_trip(std::size_t n, std::uint64_t seed) {
   }
 }
 
-TEST(LammpsData, RoundTripIsBitwise2D) { check_round_trip<2>(400, 11); }
-TEST(LammpsData, RoundTripIsBitwise3D) { check_round_trip<3>(400, 12); }
+TEST(lammps_data, RoundTripIsBitwise2D) { check_round_trip<2>(400, 11); }
+TEST(lammps_data, RoundTripIsBitwise3D) { check_round_trip<3>(400, 12); }
 
-TEST(LammpsData, TwoDimensionalFileHasFlatZ) {
+TEST(lammps_data, EmptyStateRoundTrips) {
+  TempDir dir;
+  const std::string path = dir.file("empty.data");
+  io::write_lammps_data<3>(path, PeriodicBox<3>(Vec<3>{{1.0, 2.0, 3.0}}), Particles<3>{}, "empty");
+  const io::LammpsData<3> r = io::read_lammps_data<3>(path);
+  EXPECT_EQ(r.particles.size(), 0u);
+  EXPECT_EQ(r.box.lengths(), (Vec<3>{{1.0, 2.0, 3.0}}));
+}
+
+TEST(lammps_data, TwoDimensionalFileHasFlatZ) {
   TempDir dir;
   const std::string path = dir.file("flat.data");
   const io::LammpsData<2> s = random_state<2>(20, 5);
@@ -230,7 +242,7 @@ TEST(LammpsData, TwoDimensionalFileHasFlatZ) {
   }
 }
 
-TEST(LammpsData, WriterRejectsUnrepresentableStateAndCreatesNoFile) {
+TEST(lammps_data, WriterRejectsUnrepresentableStateAndCreatesNoFile) {
   TempDir dir;
   const std::string path = dir.file("bad.data");
   io::LammpsData<3> s = random_state<3>(10, 3);
@@ -245,7 +257,7 @@ TEST(LammpsData, WriterRejectsUnrepresentableStateAndCreatesNoFile) {
 // ---------------------------------------------------------------------------------------------
 // Hand-written files
 
-TEST(LammpsData, ReadsHandWrittenFile3D) {
+TEST(lammps_data, ReadsHandWrittenFile3D) {
   TempDir dir;
   const std::string path = dir.file("hand.data");
   write_text(path,
@@ -306,7 +318,7 @@ TEST(LammpsData, ReadsHandWrittenFile3D) {
   }
 }
 
-TEST(LammpsData, ReadsHandWrittenFile2DWithCrlfAndNoVelocities) {
+TEST(lammps_data, ReadsHandWrittenFile2DWithCrlfAndNoVelocities) {
   TempDir dir;
   const std::string path = dir.file("hand2d.data");
   write_text(path,
@@ -389,7 +401,7 @@ std::string first_lines(int count) {
   return join_lines(lines);
 }
 
-TEST(LammpsData, BaseFileOfTheMalformedCasesIsValid) {
+TEST(lammps_data, BaseFileOfTheMalformedCasesIsValid) {
   TempDir dir;
   const std::string path = dir.file("base.data");
   write_text(path, join_lines(base_lines()));
@@ -397,7 +409,7 @@ TEST(LammpsData, BaseFileOfTheMalformedCasesIsValid) {
   EXPECT_EQ(io::read_lammps_data<2>(path).particles.size(), 4u);
 }
 
-TEST(LammpsData, RejectsMalformedAndTruncatedFilesNamingTheLine) {
+TEST(lammps_data, RejectsMalformedAndTruncatedFilesNamingTheLine) {
   std::string truncated_mid_line = first_lines(11) + "2 1 0.1 10";  // cut inside line 12
   auto no_x = base_lines();
   no_x[4] = "";
@@ -459,7 +471,7 @@ TEST(LammpsData, RejectsMalformedAndTruncatedFilesNamingTheLine) {
   }
 }
 
-TEST(LammpsData, MissingFileIsAnInputError) {
+TEST(lammps_data, MissingFileIsAnInputError) {
   TempDir dir;
   const std::string path = dir.file("absent.data");
   try {
@@ -537,8 +549,8 @@ void check_with_lammps() {
   }
 }
 
-TEST(LammpsData, LammpsReadsGranjamFiles3D) { check_with_lammps<3>(); }
-TEST(LammpsData, LammpsReadsGranjamFiles2D) { check_with_lammps<2>(); }
+TEST(lammps_data, LammpsReadsGranjamFiles3D) { check_with_lammps<3>(); }
+TEST(lammps_data, LammpsReadsGranjamFiles2D) { check_with_lammps<2>(); }
 
 }  // namespace
 }  // namespace granjam

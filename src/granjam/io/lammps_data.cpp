@@ -303,11 +303,11 @@ class Reader {
       section_ = Section::Velocities;
       section_line_ = line;
       section_count_ = 0;
-    } else if (name == "Masses" || (name.size() > 7 && name.ends_with(" Coeffs"))) {
+    } else if (name == "Masses" || name.ends_with(" Coeffs") || name.ends_with(" Type Labels")) {
       section_ = Section::Skip;
     } else {
       fail(line, fmt::format("unsupported section '{}' (granjam reads Atoms and Velocities of atom_style sphere, and "
-                             "skips Masses and Coeffs sections)",
+                             "skips Masses, Coeffs and Type Labels sections)",
                              name));
     }
   }

@@ -48,7 +48,8 @@ void write_lammps_data(const std::string& path, const PeriodicBox<D>& box, const
 ///   are rejected). '#' starts a comment; blank lines are ignored.
 ///   Sections: "Atoms" (an optional style comment must say "sphere"), "Velocities" (optional;
 ///   when present one line per atom; velocities and spins default to 0), and skipped sections
-///   "Masses" and "... Coeffs". Any other section is rejected.
+///   "Masses", "... Coeffs" and "... Type Labels". Any other section (Bonds, Ellipsoids, ...) is
+///   rejected. In 2D, vz, wx and wy of the Velocities lines are ignored.
 /// Atoms may come in any id order; grains are stored sorted by id. Radius = diameter / 2 and
 /// the mass follows from Particles::add (sphere mass). In 2D z is ignored but must lie within
 /// [zlo, zhi].

@@ -18,14 +18,26 @@ double grain_volume(double r) {
 template <int D>
 GasState<D> random_gas(std::size_t n, double radius, double density, double phi, std::uint64_t seed) {
   if (n < 2) throw InputError("--n", fmt::format("must be at least 2 (got {})", n));
-  if (!(radius > 0.0 && std::isfinite(radius))) throw InputError("--radius", fmt::format("must be positive (got {})", radius));
+  return random_gas<D>(std::vector<double>(n, radius), density, phi, seed);
+}
+
+template <int D>
+GasState<D> random_gas(const std::vector<double>& radii, double density, double phi, std::uint64_t seed) {
+  const std::size_t n = radii.size();
+  if (n < 2) throw InputError("--n", fmt::format("must be at least 2 (got {})", n));
+  double volume = 0.0, radius = 0.0;  // radius: the largest
+  for (double r : radii) {
+    if (!(r > 0.0 && std::isfinite(r))) throw InputError("--radius", fmt::format("must be positive (got {})", r));
+    volume += grain_volume<D>(r);
+    radius = std::max(radius, r);
+  }
   if (!(phi > 0.0 && phi < 1.0)) throw InputError("--phi-init", fmt::format("must lie in (0, 1) (got {})", phi));
-  const double length = std::pow(static_cast<double>(n) * grain_volume<D>(radius) / phi, 1.0 / D);
+  const double length = std::pow(volume / phi, 1.0 / D);
   Vec<D> lengths;
   for (int k = 0; k < D; ++k) lengths[k] = length;
   GasState<D> gas{PeriodicBox<D>(lengths), {}};
 
-  // Grid of cells one diameter wide: a new grain can only overlap grains in adjacent cells.
+  // Grid of cells one largest diameter wide: a new grain can only overlap grains in adjacent cells.
   const int cells = std::max(1, static_cast<int>(length / (2.0 * radius)));
   const double cell = length / cells;
   std::size_t total = 1;
@@ -41,21 +53,25 @@ GasState<D> random_gas(std::size_t n, double radius, double density, double phi,
   std::mt19937_64 rng(seed);
   const std::size_t max_attempts = 2000 * n + 100000;
   std::size_t attempts = 0;
-  const double contact2 = 4.0 * radius * radius;
   while (gas.particles.size() < n) {
     if (++attempts > max_attempts)
       throw InputError("--phi-init", fmt::format("random addition placed only {} of {} grains at phi = {}; use a "
                                                  "smaller initial volume fraction",
                                                  gas.particles.size(), n, phi));
+    const double r_new = radii[gas.particles.size()];
     Vec<D> x;
     for (int k = 0; k < D; ++k) x[k] = uniform01(rng) * length;
+    auto apart = [&](std::size_t j, const Vec<D>& dx) {
+      const double reach = r_new + gas.particles.radius[j];
+      return dot(dx, dx) >= reach * reach;
+    };
     std::array<int, D> c;
     for (int k = 0; k < D; ++k) c[k] = coord(x[k]);
     bool free = true;
     if (cells < 3) {  // tiny boxes: the stencil would wrap onto itself, check every grain
       for (std::size_t j = 0; j < gas.particles.size() && free; ++j) {
         const Vec<D> dx = gas.box.minimum_image(gas.particles.position[j] - x);
-        free = dot(dx, dx) >= contact2;
+        free = apart(j, dx);
       }
     } else {
       const int stencil = D == 2 ? 9 : 27;
@@ -68,7 +84,7 @@ GasState<D> random_gas(std::size_t n, double radius, double density, double phi,
         }
         for (int j : grid[cell_index(cj)]) {
           const Vec<D> dx = gas.box.minimum_image(gas.particles.position[j] - x);
-          if (dot(dx, dx) < contact2) {
+          if (!apart(static_cast<std::size_t>(j), dx)) {
             free = false;
             break;
           }
@@ -77,7 +93,7 @@ GasState<D> random_gas(std::size_t n, double radius, double density, double phi,
     }
     if (!free) continue;
     grid[cell_index(c)].push_back(static_cast<int>(gas.particles.size()));
-    gas.particles.add(x, radius, density);
+    gas.particles.add(x, r_new, density);
   }
   return gas;
 }
@@ -94,6 +110,8 @@ void randomize_velocities(Particles<D>& p, double speed, std::mt19937_64& rng) {
 }
 
 template GasState<2> random_gas<2>(std::size_t, double, double, double, std::uint64_t);
+template GasState<2> random_gas<2>(const std::vector<double>&, double, double, std::uint64_t);
+template GasState<3> random_gas<3>(const std::vector<double>&, double, double, std::uint64_t);
 template GasState<3> random_gas<3>(std::size_t, double, double, double, std::uint64_t);
 template double grain_volume<2>(double);
 template double grain_volume<3>(double);

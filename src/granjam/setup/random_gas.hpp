@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <random>
+#include <vector>
 
 #include "granjam/geometry/periodic_box.hpp"
 #include "granjam/particles/particles.hpp"
@@ -25,6 +26,10 @@ struct GasState {
 /// (about 0.38 in 3D, 0.54 in 2D).
 template <int D>
 GasState<D> random_gas(std::size_t n, double radius, double density, double phi, std::uint64_t seed);
+
+/// The same for grains of the given radii (placed in the given order; polydisperse).
+template <int D>
+GasState<D> random_gas(const std::vector<double>& radii, double density, double phi, std::uint64_t seed);
 
 /// Volume (area in 2D) of a grain of radius r as counted in the volume fraction.
 template <int D>
