@@ -25,11 +25,13 @@ add_library(granjam_core
   src/granjam/contact/restitution_map.cpp
   src/granjam/material/validate.cpp
   src/granjam/neighbor/verlet_list.cpp
+  src/granjam/neighbor/spatial_order.cpp
   src/granjam/dynamics/engine.cpp
   src/granjam/dynamics/observables.cpp
   src/granjam/dynamics/time_step_advisor.cpp
   src/granjam/dynamics/impact.cpp
   src/granjam/setup/random_gas.cpp
+  src/granjam/setup/dense_packing.cpp
   src/granjam/io/lammps_data.cpp
   src/granjam/io/atomic_file.cpp
 )
@@ -45,6 +47,7 @@ add_executable(granjam
   apps/granjam/cli_common.cpp
   apps/granjam/cmd_impact.cpp
   apps/granjam/cmd_simulate.cpp
+  apps/granjam/cmd_bench.cpp
 )
 target_link_libraries(granjam PRIVATE granjam_core CLI11::CLI11 nlohmann_json::nlohmann_json granjam_warnings)
 install(TARGETS granjam granjam_core)

@@ -4,6 +4,7 @@
 
 #include "granjam/contact/hertz_mindlin.hpp"
 #include "granjam/geometry/vec.hpp"
+#include "granjam/util/inline.hpp"
 
 namespace granjam {
 
@@ -27,10 +28,10 @@ struct PairArms {
 /// (image) velocity edot . r of the box flow. Relative surface velocity at the contact point:
 ///   v_rel = v_j - v_i + edot . r - (a_i omega_i + a_j omega_j) x n,   a = R - delta/2.
 template <int D>
-ContactKinematics<D> pair_contact_kinematics(const Vec<D>& r, const Vec<D>& image_velocity, const GrainView<D>& i,
+GRANJAM_INLINE ContactKinematics<D> pair_contact_kinematics(const Vec<D>& r, const Vec<D>& image_velocity, const GrainView<D>& i,
                                              const GrainView<D>& j, PairArms& arms) {
   ContactKinematics<D> k;
-  const double dist = norm(r);
+  const double dist = std::sqrt(dot(r, r));
   k.overlap = i.radius + j.radius - dist;
   k.normal = r * (1.0 / dist);
   arms.first = i.radius - 0.5 * k.overlap;
@@ -46,7 +47,7 @@ ContactKinematics<D> pair_contact_kinematics(const Vec<D>& r, const Vec<D>& imag
 /// Grain on a static rigid wall: `normal` points from the grain to the wall, the lever arm is
 /// R - delta (the contact point lies on the wall plane), R* = R, m* = m.
 template <int D>
-ContactKinematics<D> wall_contact_kinematics(const Vec<D>& normal, double overlap, const GrainView<D>& g,
+GRANJAM_INLINE ContactKinematics<D> wall_contact_kinematics(const Vec<D>& normal, double overlap, const GrainView<D>& g,
                                              double& arm) {
   ContactKinematics<D> k;
   k.overlap = overlap;

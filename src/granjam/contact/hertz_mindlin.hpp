@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "granjam/geometry/vec.hpp"
+#include "granjam/util/inline.hpp"
 #include "granjam/material/material.hpp"
 
 namespace granjam {
@@ -45,11 +46,12 @@ struct ContactKinematics {
   double twist_rate = 0.0;     ///< (omega_i + omega_j)/2 . n, spin of the pair about n (3D)
 };
 
-/// Per-contact memory of the Mindlin spring: its elastic force and the overlap when it was set.
+/// Per-contact memory of the Mindlin spring: its elastic force and the contact radius
+/// a = sqrt(R* delta) when it was set (k_t is proportional to a).
 template <int D>
 struct TangentialHistory {
-  Vec<D> elastic_force{};  ///< elastic tangential force on i [N]
-  double overlap = 0.0;    ///< overlap of the previous step; 0 marks a new contact
+  Vec<D> elastic_force{};       ///< elastic tangential force on i [N]
+  double contact_radius = 0.0;  ///< sqrt(R* delta) of the previous step; 0 marks a new contact
 };
 
 template <int D>
@@ -74,42 +76,65 @@ inline double mindlin_tangential_stiffness(double shear_eff, double radius_eff, 
 /// Energy stored in the Mindlin spring, |F_e|^2 / (2 k_t).
 template <int D>
 double mindlin_tangential_energy(const TangentialHistory<D>& h, double shear_eff, double radius_eff) {
-  if (h.overlap <= 0.0) return 0.0;
-  return 0.5 * dot(h.elastic_force, h.elastic_force) / mindlin_tangential_stiffness(shear_eff, radius_eff, h.overlap);
+  (void)radius_eff;
+  if (h.contact_radius <= 0.0) return 0.0;
+  return 0.5 * dot(h.elastic_force, h.elastic_force) / (8.0 * shear_eff * h.contact_radius);
 }
 
-/// (M5) Carries the stored elastic force onto the current tangent plane: a twist about n by the
-/// pair's mean spin (Rodrigues, 3D only), then projection onto the plane normal to n with the
-/// magnitude kept, then the unloading rescale by k_t(delta)/k_t(delta_prev) = sqrt(delta/delta_prev).
+/// sin and cos of a small angle: Taylor series, exact to rounding for |x| < 1e-3 (the next terms
+/// are below 1e-17 relative); libm otherwise. Twist angles per step are ~1e-6.
+inline void small_angle_sincos(double x, double& s, double& c) {
+  if (std::fabs(x) < 1e-3) {
+    const double x2 = x * x;
+    s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0));
+    c = 1.0 - 0.5 * x2 * (1.0 - x2 / 12.0);
+  } else {
+    s = std::sin(x);
+    c = std::cos(x);
+  }
+}
+
+/// (M5) Carries the stored elastic force onto the current tangent plane: projection onto the
+/// plane normal to n with the magnitude kept (tilt), a twist about n by the pair's mean spin
+/// (Rodrigues, 3D only), then the unloading rescale by k_t(delta)/k_t(delta_prev) = a/a_prev.
+/// `contact_radius` is the current a = sqrt(R* delta).
 template <int D>
-Vec<D> carry_tangential_history(const TangentialHistory<D>& h, const ContactKinematics<D>& k, double dt) {
+GRANJAM_INLINE Vec<D> carry_tangential_history(const TangentialHistory<D>& h, const ContactKinematics<D>& k,
+                                               double contact_radius, double dt) {
   Vec<D> f = h.elastic_force;
-  const double magnitude = norm(f);
-  if (magnitude == 0.0) return f;
-  f -= dot(f, k.normal) * k.normal;
-  const double projected = norm(f);
-  if (projected == 0.0) return Vec<D>{};
-  f *= magnitude / projected;
+  const double magnitude2 = dot(f, f);
+  if (magnitude2 == 0.0) return f;
+  const double fn = dot(f, k.normal);
+  f -= fn * k.normal;
+  const double projected2 = magnitude2 - fn * fn;
+  if (!(projected2 > 1e-30 * magnitude2)) return Vec<D>{};
+  double scale = std::sqrt(magnitude2 / projected2);
+  if (contact_radius < h.contact_radius) scale *= contact_radius / h.contact_radius;  // unloading
+  f *= scale;
   if constexpr (D == 3) {
     const double angle = k.twist_rate * dt;
-    if (angle != 0.0) f = f * std::cos(angle) + cross(k.normal, f) * std::sin(angle);
+    if (angle != 0.0) {
+      double sn, cs;
+      small_angle_sincos(angle, sn, cs);
+      f = f * cs + cross(k.normal, f) * sn;
+    }
   }
-  if (k.overlap < h.overlap) f *= std::sqrt(k.overlap / h.overlap);
   return f;
 }
 
 /// One evaluation of the contact law for a contact with overlap > 0. `history` is updated in
 /// place; the caller resets it when the contact opens.
 template <int D>
-ContactForce<D> hertz_mindlin_contact(const ContactLawParams& p, const ContactKinematics<D>& k, double dt,
-                                      TangentialHistory<D>& history) {
+GRANJAM_INLINE ContactForce<D> hertz_mindlin_contact(const ContactLawParams& p, const ContactKinematics<D>& k, double dt,
+                                                     TangentialHistory<D>& history) {
   ContactForce<D> out;
-  const double contact_scale = std::sqrt(k.radius_eff * k.overlap);  // a = sqrt(R* delta), contact radius
+  const double contact_radius = std::sqrt(k.radius_eff * k.overlap);  // a = sqrt(R* delta)
   // (M1)-(M3) Hertz force plus Tsuji damping alpha sqrt(m* k_n) d(delta)/dt, k_n = (4/3) E* a.
-  const double normal_stiffness = 4.0 / 3.0 * p.youngs_eff * contact_scale;
+  const double normal_stiffness = 4.0 / 3.0 * p.youngs_eff * contact_radius;
   const double normal_damping = p.damping_alpha * std::sqrt(k.mass_eff * normal_stiffness);
   const double normal_speed = dot(k.relative_velocity, k.normal);  // = -d(delta)/dt
-  out.normal_force = std::fmax(normal_stiffness * k.overlap - normal_damping * normal_speed, 0.0);
+  const double fn = normal_stiffness * k.overlap - normal_damping * normal_speed;
+  out.normal_force = fn > 0.0 ? fn : 0.0;
 
   if (p.frictionless) {
     history = TangentialHistory<D>{};
@@ -117,8 +142,8 @@ ContactForce<D> hertz_mindlin_contact(const ContactLawParams& p, const ContactKi
   }
   // (M4)-(M6) incremental Mindlin spring on the tangential slip velocity, plus damping.
   const Vec<D> slip_velocity = k.relative_velocity - normal_speed * k.normal;
-  const double tangential_stiffness = 8.0 * p.shear_eff * contact_scale;
-  Vec<D> elastic = carry_tangential_history(history, k, dt) + (tangential_stiffness * dt) * slip_velocity;
+  const double tangential_stiffness = 8.0 * p.shear_eff * contact_radius;
+  Vec<D> elastic = carry_tangential_history(history, k, contact_radius, dt) + (tangential_stiffness * dt) * slip_velocity;
   Vec<D> total = elastic + (normal_damping * p.tangential_damping_ratio) * slip_velocity;
   // (M7) Coulomb: |F_t| <= mu F_n on the total tangential force. When sliding, the total is
   // scaled onto the cap along the trial direction and the spring by the same factor, so the
@@ -126,9 +151,9 @@ ContactForce<D> hertz_mindlin_contact(const ContactLawParams& p, const ContactKi
   // energy no work paid for). Without damping the spring is exactly the cap.
   if (p.coulomb_limited) {
     const double cap = p.friction * out.normal_force;
-    const double trial = norm(total);
-    if (trial > cap) {
-      const double scale = trial > 0.0 ? cap / trial : 0.0;
+    const double trial2 = dot(total, total);
+    if (trial2 > cap * cap) {
+      const double scale = cap / std::sqrt(trial2);
       total *= scale;
       elastic *= scale;
       out.sliding = true;
@@ -136,7 +161,7 @@ ContactForce<D> hertz_mindlin_contact(const ContactLawParams& p, const ContactKi
   }
   out.tangential_force = total;
   history.elastic_force = elastic;
-  history.overlap = k.overlap;
+  history.contact_radius = contact_radius;
   return out;
 }
 

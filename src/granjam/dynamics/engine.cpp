@@ -8,17 +8,22 @@
 #include "granjam/contact/contact_kinematics.hpp"
 #include "granjam/contact/restitution_map.hpp"
 #include "granjam/material/validate.hpp"
+#include "granjam/neighbor/spatial_order.hpp"
 #include "granjam/util/errors.hpp"
 
 namespace granjam {
 
 // Loops shorter than this run on one thread: below it, starting a team costs more than it saves.
 constexpr std::size_t kParallelThreshold = 256;
+// Systems at least this large are reordered spatially at every neighbour-list build.
+constexpr std::size_t kSpatialSortThreshold = 1024;
 
 void validate(const EngineSettings& s) {
   validate_material(s.material, "--youngs-modulus", "--poisson", "--density");
   require_friction("--mu", s.friction);
   require_restitution("--restitution", s.restitution);
+  if (s.damping_coefficient) require_non_negative("--damping-coefficient", *s.damping_coefficient);
+  if (s.tangential_damping_factor) require_non_negative("--tangential-damping-factor", *s.tangential_damping_factor);
   require_positive("--time-step", s.time_step);
   if (s.skin) require_positive("--skin", *s.skin);
   require_non_negative("--background-damping", s.background_damping);
@@ -42,9 +47,14 @@ Engine<D>::Engine(const EngineSettings& settings, const PeriodicBox<D>& box, Par
     if (w.axis < 0 || w.axis >= D || (w.side != 1 && w.side != -1)) throw InputError("wall", "axis or side out of range");
   if (!settings_.skin) settings_.skin = 0.2 * particles_.max_radius();
 
-  const double alpha = damping_from_restitution(settings_.restitution);
+  const double alpha = settings_.damping_coefficient ? *settings_.damping_coefficient
+                                                     : damping_from_restitution(settings_.restitution);
   pair_law_ = ContactLawParams::make(effective_moduli(settings_.material, settings_.material), alpha, settings_.friction);
   wall_law_ = ContactLawParams::make(effective_moduli_with_rigid_wall(settings_.material), alpha, settings_.friction);
+  if (settings_.tangential_damping_factor) {
+    pair_law_.tangential_damping_ratio = *settings_.tangential_damping_factor;
+    wall_law_.tangential_damping_ratio = *settings_.tangential_damping_factor;
+  }
   wall_contacts_.assign(particles_.size() * walls_.size(), WallContact<D>{});
   rebuild_neighbors();
   compute_forces();
@@ -65,12 +75,27 @@ void Engine<D>::refresh() {
 
 template <int D>
 void Engine<D>::rebuild_neighbors() {
+  const std::size_t n = particles_.size();
+  // Grains reordered by cell for cache locality; new_place[old grain] is its new index.
+  std::vector<std::uint32_t> new_place;
+  if (n >= kSpatialSortThreshold) {
+    const auto order = spatial_order(particles_.position, box_, 2.0 * particles_.max_radius() + *settings_.skin);
+    new_place.resize(n);
+    for (std::size_t k = 0; k < n; ++k) new_place[order[k]] = static_cast<std::uint32_t>(k);
+    particles_.permute(order);
+    if (!walls_.empty()) {
+      const std::vector<WallContact<D>> old = wall_contacts_;
+      const std::size_t w = walls_.size();
+      for (std::size_t k = 0; k < n; ++k)
+        for (std::size_t q = 0; q < w; ++q) wall_contacts_[k * w + q] = old[order[k] * w + q];
+    }
+  }
   VerletList<D> fresh;
   fresh.build(particles_.position, particles_.radius, box_, *settings_.skin);
-  // Carry every tangential history over to the new slots: both lists are sorted by (i, j).
+  // Carry every tangential history over to the new slots.
   std::vector<TangentialHistory<D>> carried(fresh.pair_count());
-  if (neighbors_.pair_count() > 0) {
-    const std::size_t n = particles_.size();
+  if (neighbors_.pair_count() > 0 && new_place.empty()) {
+    // Same grain order: both lists are sorted by (i, j); merge row by row.
     for (std::size_t i = 0; i < n; ++i) {
       std::size_t o = neighbors_.row_begin(i);
       const std::size_t o_end = neighbors_.row_begin(i + 1);
@@ -78,6 +103,23 @@ void Engine<D>::rebuild_neighbors() {
         while (o < o_end && neighbors_.second(o) < fresh.second(s)) ++o;
         if (o < o_end && neighbors_.second(o) == fresh.second(s)) carried[s] = histories_[o];
       }
+    }
+  } else if (neighbors_.pair_count() > 0) {
+    // Reordered grains: find each live history's pair in its new row. The stored force is the
+    // force on the first grain, so it changes sign when the pair's order flips.
+    for (std::size_t s = 0; s < neighbors_.pair_count(); ++s) {
+      TangentialHistory<D> h = histories_[s];
+      if (h.contact_radius == 0.0) continue;
+      std::uint32_t a = new_place[neighbors_.first(s)], b = new_place[neighbors_.second(s)];
+      if (a > b) {
+        std::swap(a, b);
+        h.elastic_force = -h.elastic_force;
+      }
+      for (std::size_t t = fresh.row_begin(a); t < fresh.row_begin(a + 1); ++t)
+        if (fresh.second(t) == static_cast<int>(b)) {
+          carried[t] = h;
+          break;
+        }
     }
   }
   neighbors_ = std::move(fresh);
@@ -116,7 +158,7 @@ void Engine<D>::compute_forces() {
     const ContactKinematics<D> k = pair_contact_kinematics<D>(
         dx, box_.affine_velocity(dx), GrainView<D>{v[i], w[i], radius[i], mass[i]},
         GrainView<D>{v[j], w[j], radius[j], mass[j]}, arms);
-    if (!(k.overlap < overlap_limit * std::fmin(radius[i], radius[j]))) runaway = true;
+    if (!(k.overlap < overlap_limit * (radius[i] < radius[j] ? radius[i] : radius[j]))) runaway = true;
     const ContactForce<D> f = hertz_mindlin_contact(pair_law_, k, dt, histories_[s]);
     const auto n_cross_ft = cross(k.normal, f.tangential_force);
     slot.force_on_first = f.tangential_force - f.normal_force * k.normal;

@@ -23,6 +23,10 @@ struct EngineSettings {
   Material material = Material::glass();
   double friction = 0.3;             ///< mu in [0, inf]
   double restitution = 0.5;          ///< e in (0, 1], mapped to the Tsuji alpha (restitution_map.hpp)
+  /// The Tsuji alpha itself, instead of the restitution (to match another code's coefficient).
+  std::optional<double> damping_coefficient;
+  /// gamma_t / gamma_n; default sqrt(k_t / k_n) = sqrt(6 G*/E*), the same damping ratio (M6).
+  std::optional<double> tangential_damping_factor;
   double time_step = 0.0;            ///< [s], > 0 (see time_step_advisor.hpp for the default)
   std::optional<double> skin;        ///< Verlet skin [m]; default 0.2 R_max
   double background_damping = 0.0;   ///< rate gamma_b [1/s] of F = -gamma_b m c, T = -gamma_b I omega

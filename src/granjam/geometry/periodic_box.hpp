@@ -39,9 +39,16 @@ class PeriodicBox {
     return m;
   }
 
-  /// Minimum-image form of a separation vector dx = x_j - x_i (|dx_k| <= L_k / 2).
+  /// Minimum-image form of a separation vector dx = x_j - x_i (|dx_k| <= L_k / 2), for the
+  /// separations of wrapped positions (|dx_k| < 1.5 L_k; positions live in [0, L)).
   Vec<D> minimum_image(Vec<D> dx) const {
-    for (int k = 0; k < D; ++k) dx[k] -= lengths_[k] * std::nearbyint(dx[k] / lengths_[k]);
+    for (int k = 0; k < D; ++k) {
+      const double l = lengths_[k];
+      if (dx[k] > 0.5 * l)
+        dx[k] -= l;
+      else if (dx[k] < -0.5 * l)
+        dx[k] += l;
+    }
     return dx;
   }
 

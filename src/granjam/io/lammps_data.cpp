@@ -465,23 +465,30 @@ void write_lammps_data(const std::string& path, const PeriodicBox<D>& box, const
     }
     if (n > 0) {
       fmt::format_to(out, "\nAtoms # sphere\n\n");
-      for (std::size_t i = 0; i < n; ++i) {
+      // Atoms in the order of the grains' stable ids (the engine may have reordered them), with
+      // LAMMPS id = granjam id + 1, so that reading the file restores the original order.
+      std::vector<std::size_t> by_id(n);
+      for (std::size_t i = 0; i < n; ++i) by_id[i] = i;
+      if (p.id.size() == n)
+        std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+      auto atom_id = [&](std::size_t i) -> unsigned long long { return p.id.size() == n ? p.id[i] + 1ull : i + 1ull; };
+      for (std::size_t i : by_id) {
         const auto& x = p.position[i];
         double z = 0.0;
         if constexpr (D == 3) z = x[2];
-        fmt::format_to(out, "{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, 2.0 * p.radius[i],
+        fmt::format_to(out, "{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", atom_id(i), 2.0 * p.radius[i],
                        density_for_mass(p.mass[i], p.radius[i]), x[0], x[1], z);
         flush(false);
       }
       fmt::format_to(out, "\nVelocities\n\n");
-      for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t i : by_id) {
         const auto& v = p.velocity[i];
         if constexpr (D == 3) {
           const auto& w = p.angular_velocity[i];
-          fmt::format_to(out, "{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", i + 1, v[0], v[1], v[2], w[0],
+          fmt::format_to(out, "{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", atom_id(i), v[0], v[1], v[2], w[0],
                          w[1], w[2]);
         } else {
-          fmt::format_to(out, "{} {:.17g} {:.17g} 0 0 0 {:.17g}\n", i + 1, v[0], v[1], p.angular_velocity[i]);
+          fmt::format_to(out, "{} {:.17g} {:.17g} 0 0 0 {:.17g}\n", atom_id(i), v[0], v[1], p.angular_velocity[i]);
         }
         flush(false);
       }

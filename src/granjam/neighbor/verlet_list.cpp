@@ -154,7 +154,7 @@ bool VerletList<D>::needs_rebuild(const std::vector<Vec<D>>& position, const Per
     const Vec<D> d = box.minimum_image(position[i] - hadamard(reference_reduced_[i], box.lengths()));
     const double d2 = dot(d, d);
     finite = finite && std::isfinite(d2);
-    max_disp2 = std::fmax(max_disp2, d2);
+    max_disp2 = d2 > max_disp2 ? d2 : max_disp2;
   }
   if (!finite) throw BlowUpError("a grain position became non-finite (NaN or inf); reduce the time step");
   return stretch * cutoff_ - 2.0 * std::sqrt(max_disp2) < contact_range_;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "granjam/geometry/vec.hpp"
@@ -20,6 +21,9 @@ struct Particles {
   std::vector<double> mass;                  ///< sphere mass 4/3 pi R^3 rho, also in 2D [kg]
   std::vector<double> inverse_mass;
   std::vector<double> inverse_inertia;       ///< 1 / (2/5 m R^2)
+  /// Stable identity of each grain: its index when it was added. The engine reorders grains
+  /// spatially for cache locality (neighbor/spatial_order.hpp); `id` follows every grain.
+  std::vector<std::uint32_t> id;
 
   std::size_t size() const { return position.size(); }
 
@@ -35,6 +39,25 @@ struct Particles {
     mass.push_back(m);
     inverse_mass.push_back(1.0 / m);
     inverse_inertia.push_back(1.0 / sphere_moment_of_inertia(m, r));
+    id.push_back(static_cast<std::uint32_t>(id.size()));
+  }
+
+  /// Reorders every per-grain array: grain k of the result is grain order[k] of this one.
+  void permute(const std::vector<std::uint32_t>& order) {
+    auto apply = [&](auto& field) {
+      auto copy = field;
+      for (std::size_t k = 0; k < order.size(); ++k) field[k] = copy[order[k]];
+    };
+    apply(position);
+    apply(velocity);
+    apply(angular_velocity);
+    apply(force);
+    apply(torque);
+    apply(radius);
+    apply(mass);
+    apply(inverse_mass);
+    apply(inverse_inertia);
+    apply(id);
   }
 
   double max_radius() const {

@@ -1,0 +1,172 @@
+// granjam bench: particle-steps per second on the standard dense packings (docs/benchmarks.md).
+// The packing is built once (frictionless compression of a random gas, dense_packing.hpp) and
+// cached as a LAMMPS data file, so that LAMMPS can run exactly the same configuration.
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "granjam/dynamics/engine.hpp"
+#include "granjam/dynamics/observables.hpp"
+#include "granjam/io/lammps_data.hpp"
+#include "granjam/setup/dense_packing.hpp"
+#include "granjam/util/errors.hpp"
+
+namespace granjam::cli {
+namespace {
+
+// The standard workload (issue "Throughput"): glass, d = 100 um, E = 70 GPa, nu = 0.2,
+// rho = 2500 kg/m^3; 3D monodisperse at phi 0.64; 2D bidisperse 1:1.4 (50:50) at phi 0.85.
+const Material kBenchMaterial{70e9, 0.2, 2500.0};
+constexpr double kBenchRadius = 50e-6;
+// LAMMPS `damping tsuji` with its coefficient 0.5 uses alpha = poly(0.5) = 0.3407406 (the Tsuji
+// polynomial); `tangential mindlin NULL 1.0` sets gamma_t = 1.0 gamma_n.
+constexpr double kBenchDampingAlpha = 0.340740625;
+
+struct BenchOptions {
+  std::vector<int> dims{3, 2};
+  long long n = 10000;
+  long long steps = 5000;
+  std::vector<int> threads{1};
+  double mu = 0.3;
+  double time_step = 5e-9;
+  double skin = 1e-5;
+  std::optional<std::string> packing;
+  std::optional<std::string> cache;
+  bool json = false;
+  bool quiet = false;
+};
+
+std::filesystem::path cache_directory(const BenchOptions& o) {
+  if (o.cache) return *o.cache;
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return std::filesystem::path(xdg) / "granjam";
+  if (const char* home = std::getenv("HOME"); home && *home) return std::filesystem::path(home) / ".cache" / "granjam";
+  return std::filesystem::temp_directory_path() / "granjam-cache";
+}
+
+template <int D>
+std::vector<double> standard_radii(std::size_t n) {
+  std::vector<double> radii(n, kBenchRadius);
+  if constexpr (D == 2)
+    for (std::size_t i = 1; i < n; i += 2) radii[i] = 1.4 * kBenchRadius;  // 50:50 bidisperse
+  return radii;
+}
+
+/// The standard packing: from --packing, from the cache, or built (and cached) now.
+template <int D>
+io::LammpsData<D> standard_packing(const BenchOptions& o, std::string& source) {
+  if (o.packing) {
+    source = *o.packing;
+    return io::read_lammps_data<D>(*o.packing);
+  }
+  const auto dir = cache_directory(o);
+  const auto file = dir / fmt::format("standard-{}d-n{}-v1.data", D, o.n);
+  source = file.string();
+  if (std::filesystem::exists(file)) return io::read_lammps_data<D>(file.string());
+  std::filesystem::create_directories(dir);
+  DenseCompression c;
+  c.phi_target = D == 3 ? 0.64 : 0.85;
+  if (!o.quiet) std::cerr << fmt::format("bench: building the standard {}D packing of {} grains (once)\n", D, o.n);
+  const auto start = std::chrono::steady_clock::now();
+  const GasState<D> packed = dense_frictionless_packing<D>(
+      standard_radii<D>(static_cast<std::size_t>(o.n)), kBenchMaterial, c, 12345, [&](std::uint64_t done, std::uint64_t total) {
+        if (o.quiet || done % 10000 != 0) return;
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::cerr << fmt::format("bench: packing step {}/{}, ETA {:.0f} s\n", done, total,
+                                 elapsed * static_cast<double>(total - done) / static_cast<double>(done));
+      });
+  io::write_lammps_data<D>(file.string(), packed.box, packed.particles,
+                           fmt::format("granjam standard {}D benchmark packing, N = {}, phi = {}", D, o.n, c.phi_target));
+  return io::read_lammps_data<D>(file.string());
+}
+
+template <int D>
+std::vector<nlohmann::json> run_dim(const BenchOptions& o) {
+  std::string source;
+  const io::LammpsData<D> packing = standard_packing<D>(o, source);
+  std::vector<nlohmann::json> runs;
+  for (int threads : o.threads) {
+#ifdef _OPENMP
+    omp_set_num_threads(threads);
+#endif
+    EngineSettings s;
+    s.material = kBenchMaterial;
+    s.friction = o.mu;
+    s.damping_coefficient = kBenchDampingAlpha;
+    s.tangential_damping_factor = 1.0;
+    s.time_step = o.time_step;
+    s.skin = o.skin;
+    Particles<D> grains = packing.particles;  // tangential history starts at zero
+    Engine<D> engine(s, packing.box, std::move(grains));
+    const std::size_t contacts_start = touching_pairs(engine);
+    const double pressure_start = stress(engine).pressure();
+    const std::uint64_t builds_before = engine.neighbor_builds();
+    const auto start = std::chrono::steady_clock::now();
+    engine.run(static_cast<std::uint64_t>(o.steps));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double n = static_cast<double>(engine.particles().size());
+    nlohmann::json run = {{"dim", D},
+                          {"n", engine.particles().size()},
+                          {"threads", threads},
+                          {"steps", o.steps},
+                          {"seconds", seconds},
+                          {"particle_steps_per_second", n * static_cast<double>(o.steps) / seconds},
+                          {"contacts_per_particle", 2.0 * static_cast<double>(contacts_start) / n},
+                          {"contacts_start", contacts_start},
+                          {"pressure_start", pressure_start},
+                          {"pressure_end", stress(engine).pressure()},
+                          {"neighbor_rebuilds", engine.neighbor_builds() - builds_before},
+                          {"packing", source}};
+    if (!o.json)
+      std::cout << fmt::format(
+          "{}D N={} threads={}: {:.4g} particle-steps/s ({} steps in {:.2f} s), {:.3f} contacts/particle, "
+          "pressure {:.4g} {}, {} neighbour rebuilds\n",
+          D, engine.particles().size(), threads, run["particle_steps_per_second"].get<double>(), o.steps, seconds,
+          run["contacts_per_particle"].get<double>(), pressure_start, D == 3 ? "Pa" : "N/m",
+          run["neighbor_rebuilds"].get<std::uint64_t>());
+    runs.push_back(run);
+  }
+  return runs;
+}
+
+}  // namespace
+
+void register_bench(CLI::App& app) {
+  auto o = std::make_shared<BenchOptions>();
+  auto* cmd = app.add_subcommand("bench", "Throughput (particle-steps/s) on the standard dense packings");
+  cmd->add_option("--dim", o->dims, "dimensions to run (3, 2 or both)")->delimiter(',')->capture_default_str();
+  cmd->add_option("--n", o->n, "number of grains")->capture_default_str();
+  cmd->add_option("--steps", o->steps, "timed steps per run")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "OpenMP thread counts, e.g. 1,2")->delimiter(',')->capture_default_str();
+  add_friction_option(*cmd, o->mu, "friction coefficient (default 0.3)");
+  cmd->add_option("--time-step", o->time_step, "time step [s]")->capture_default_str();
+  cmd->add_option("--skin", o->skin, "Verlet skin [m]")->capture_default_str();
+  cmd->add_option("--packing", o->packing, "LAMMPS data file to run instead of the standard packing");
+  cmd->add_option("--cache", o->cache, "directory of cached standard packings (default ~/.cache/granjam)");
+  cmd->add_flag("--json", o->json, "print one JSON object {\"runs\": [...]}");
+  cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
+  cmd->callback([o] {
+    if (o->n < 2) throw InputError("--n", fmt::format("must be at least 2 (got {})", o->n));
+    if (o->steps < 1) throw InputError("--steps", fmt::format("must be at least 1 (got {})", o->steps));
+    for (int t : o->threads)
+      if (t < 1) throw InputError("--threads", fmt::format("must be at least 1 (got {})", t));
+    for (int d : o->dims)
+      if (d != 2 && d != 3) throw InputError("--dim", fmt::format("must be 2 or 3 (got {})", d));
+    if (o->packing && o->dims.size() != 1) throw InputError("--packing", "needs exactly one --dim");
+    nlohmann::json runs = nlohmann::json::array();
+    for (int d : o->dims)
+      for (auto& r : (d == 3 ? run_dim<3>(*o) : run_dim<2>(*o))) runs.push_back(r);
+    if (o->json) print_json({{"runs", runs}});
+  });
+}
+
+}  // namespace granjam::cli
