@@ -10,6 +10,7 @@ endif()
 
 option(GRANJAM_OPENMP "Parallel force, gather and integration loops with OpenMP" ON)
 option(GRANJAM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GRANJAM_NATIVE "Optimise for the build machine's processor (-march=native)" ON)
 
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -17,6 +18,18 @@ find_package(CLI11 REQUIRED)
 if(GRANJAM_OPENMP)
   find_package(OpenMP REQUIRED)
 endif()
+
+# -march=native lets the compiler use the machine's vector units (about 15 % faster contact loop,
+# docs/benchmarks.md). Floating-point contraction stays off (ISO C++ mode), so results do not
+# depend on the instruction set chosen.
+if(GRANJAM_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native GRANJAM_HAS_MARCH_NATIVE)
+  if(GRANJAM_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
+add_compile_options(-ffp-contract=off)
 
 add_library(granjam_warnings INTERFACE)
 target_compile_options(granjam_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unknown-pragmas)

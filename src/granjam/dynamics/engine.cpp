@@ -130,11 +130,18 @@ void Engine<D>::rebuild_neighbors() {
 
 template <int D>
 void Engine<D>::compute_forces() {
-  const auto& x = particles_.position;
-  const auto& v = particles_.velocity;
-  const auto& w = particles_.angular_velocity;
-  const auto& radius = particles_.radius;
-  const auto& mass = particles_.mass;
+  // Local restrict-qualified views: the slot stores below must not force reloads of the inputs.
+  const Vec<D>* __restrict x = particles_.position.data();
+  const Vec<D>* __restrict v = particles_.velocity.data();
+  const Angular<D>* __restrict w = particles_.angular_velocity.data();
+  const double* __restrict radius = particles_.radius.data();
+  const double* __restrict mass = particles_.mass.data();
+  const int* __restrict first = neighbors_.first_data();
+  const int* __restrict second = neighbors_.second_data();
+  ContactSlot<D>* __restrict slots = slots_.data();
+  TangentialHistory<D>* __restrict histories = histories_.data();
+  const PeriodicBox<D> box = box_;
+  const ContactLawParams law = pair_law_;
   const double dt = settings_.time_step;
   const double overlap_limit = settings_.max_overlap_fraction;
   const std::size_t m = slots_.size();
@@ -143,23 +150,23 @@ void Engine<D>::compute_forces() {
   // 1. Every listed pair once, into its own slot.
 #pragma omp parallel for schedule(static) reduction(|| : runaway) if (m > kParallelThreshold)
   for (std::size_t s = 0; s < m; ++s) {
-    const int i = neighbors_.first(s), j = neighbors_.second(s);
-    ContactSlot<D>& slot = slots_[s];
-    const Vec<D> dx = box_.minimum_image(x[j] - x[i]);
+    const int i = first[s], j = second[s];
+    ContactSlot<D>& slot = slots[s];
+    const Vec<D> dx = box.minimum_image(x[j] - x[i]);
     const double dist2 = dot(dx, dx);
     const double reach = radius[i] + radius[j];
     if (!(dist2 < reach * reach)) {
       runaway = runaway || std::isnan(dist2);
-      slot = ContactSlot<D>{};
-      histories_[s] = TangentialHistory<D>{};
+      if (slot.overlap != 0.0) slot = ContactSlot<D>{};  // an open pair stays zero: skip the stores
+      if (histories[s].contact_radius != 0.0) histories[s] = TangentialHistory<D>{};
       continue;
     }
     PairArms arms;
     const ContactKinematics<D> k = pair_contact_kinematics<D>(
-        dx, box_.affine_velocity(dx), GrainView<D>{v[i], w[i], radius[i], mass[i]},
+        dx, box.affine_velocity(dx), GrainView<D>{v[i], w[i], radius[i], mass[i]},
         GrainView<D>{v[j], w[j], radius[j], mass[j]}, arms);
     if (!(k.overlap < overlap_limit * (radius[i] < radius[j] ? radius[i] : radius[j]))) runaway = true;
-    const ContactForce<D> f = hertz_mindlin_contact(pair_law_, k, dt, histories_[s]);
+    const ContactForce<D> f = hertz_mindlin_contact(law, k, dt, histories[s]);
     const auto n_cross_ft = cross(k.normal, f.tangential_force);
     slot.force_on_first = f.tangential_force - f.normal_force * k.normal;
     slot.torque_on_first = arms.first * n_cross_ft;

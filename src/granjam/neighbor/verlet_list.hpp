@@ -26,6 +26,8 @@ class VerletList {
   std::size_t pair_count() const { return pair_j_.size(); }
   std::size_t particle_count() const { return row_offset_.empty() ? 0 : row_offset_.size() - 1; }
   int first(std::size_t slot) const { return pair_i_[slot]; }
+  const int* first_data() const { return pair_i_.data(); }
+  const int* second_data() const { return pair_j_.data(); }
   int second(std::size_t slot) const { return pair_j_[slot]; }
   /// Slots of row i (pairs (i, j) with j > i): [row_begin(i), row_begin(i + 1)).
   std::size_t row_begin(std::size_t i) const { return row_offset_[i]; }
