@@ -50,6 +50,10 @@ expect_error 2 "--phi-init" simulate --phi-init 0.9
 expect_error 2 "--time-step" simulate --time-step -1e-9
 expect_error 2 "--youngs-modulus" impact --youngs-modulus 1e9 --shear-modulus 1e9
 expect_error 2 "subcommand" nosuchcommand
+expect_error 2 "--threads" bench --threads 1,0
+expect_error 2 "--dim" bench --dim 4
+expect_error 2 "--n" bench --n 1
+expect_error 2 "/nonexistent/file.data" bench --dim 3 --packing /nonexistent/file.data
 # A blow-up names the step and the time step to change.
 expect_error 3 "--time-step" simulate --n 300 --time-step 2e-6 --speed 1 --quiet
 expect_error 3 "step" simulate --n 300 --time-step 2e-6 --speed 1 --quiet
@@ -67,6 +71,25 @@ if "$granjam" simulate --n 200 --steps 200 --json --quiet >"$out" 2>"$err" &&
 else
   fail "simulate --json: $(cat "$err") $(head -c 300 "$out")"
 fi
+# bench: builds and caches a (small) standard packing as a LAMMPS data file, then one JSON
+# object with one run per dimension and thread count.
+cache=$(mktemp -d)
+if "$granjam" bench --dim 2 --n 300 --steps 20 --threads 1,2 --json --quiet --cache "$cache" >"$out" 2>"$err" &&
+  "$python" -c '
+import json, sys
+runs = json.load(open(sys.argv[1]))["runs"]
+assert [r["threads"] for r in runs] == [1, 2], runs
+for r in runs:
+    assert r["dim"] == 2 and r["n"] == 300 and r["steps"] == 20
+    assert r["particle_steps_per_second"] > 0 and r["contacts_per_particle"] > 2.5, r
+    assert r["pressure_start"] == runs[0]["pressure_start"]
+' "$out" && grep -q "^300 atoms" "$cache"/standard-2d-n300-v1.data; then
+  passed=$((passed + 1))
+else
+  fail "bench --json: $(cat "$err") $(head -c 300 "$out")"
+fi
+rm -rf "$cache"
+
 # The same seed gives the same bits; another thread count too.
 a=$("$granjam" simulate --n 400 --steps 300 --json --quiet --threads 1 | grep -v -E 'wall_seconds|per_second')
 b=$("$granjam" simulate --n 400 --steps 300 --json --quiet --threads 2 | grep -v -E 'wall_seconds|per_second')
