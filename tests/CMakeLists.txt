@@ -4,6 +4,7 @@ include(GoogleTest)
 function(granjam_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE granjam_core GTest::gtest GTest::gtest_main granjam_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # One OpenMP thread per test process: ctest runs tests side by side, and spinning OpenMP teams
   # on an oversubscribed 2-core machine slow down by orders of magnitude. Tests that need more
   # threads (determinism) set them explicitly.

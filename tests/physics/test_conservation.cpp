@@ -11,6 +11,8 @@
 //     energy (kinetic + Hertz + Mindlin spring) never increases.
 #include <gtest/gtest.h>
 
+#include "support/dimensions.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -87,13 +89,8 @@ double total_energy(const Engine<D>& e) {
 
 template <typename T>
 class ConservationTest : public ::testing::Test {};
-using Dimensions = ::testing::Types<std::integral_constant<int, 2>, std::integral_constant<int, 3>>;
-struct DimensionName {
-  template <typename T>
-  static std::string GetName(int) {
-    return std::to_string(T::value) + "D";
-  }
-};
+using testing_support::DimensionName;
+using testing_support::Dimensions;
 TYPED_TEST_SUITE(ConservationTest, Dimensions, DimensionName);
 
 // Newton's third law: in a periodic box with frictional, damped collisions the total momentum

@@ -7,6 +7,8 @@
 // a race, or a thread-dependent neighbour list.
 #include <gtest/gtest.h>
 
+#include "support/dimensions.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -83,13 +85,8 @@ class ThreadCountGuard {
 
 template <typename T>
 class DeterminismTest : public ::testing::Test {};
-using Dimensions = ::testing::Types<std::integral_constant<int, 2>, std::integral_constant<int, 3>>;
-struct DimensionName {
-  template <typename T>
-  static std::string GetName(int) {
-    return std::to_string(T::value) + "D";
-  }
-};
+using testing_support::DimensionName;
+using testing_support::Dimensions;
 TYPED_TEST_SUITE(DeterminismTest, Dimensions, DimensionName);
 
 // The same initial state run on 1 and on 2 OpenMP threads gives bitwise identical positions,

@@ -10,6 +10,8 @@
 //     for both the peculiar displacements and the affine shrinking of the box.
 #include <gtest/gtest.h>
 
+#include "support/dimensions.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -170,13 +172,8 @@ bool contains(const Pairs& pairs, int i, int j) {
 template <typename T>
 class NeighborListTest : public ::testing::Test {};
 
-using Dimensions = ::testing::Types<std::integral_constant<int, 2>, std::integral_constant<int, 3>>;
-struct DimensionName {
-  template <typename T>
-  static std::string GetName(int) {
-    return std::to_string(T::value) + "D";
-  }
-};
+using testing_support::DimensionName;
+using testing_support::Dimensions;
 TYPED_TEST_SUITE(NeighborListTest, Dimensions, DimensionName);
 
 // Cell-list path (N >= 64, >= 3 cells per axis): the listed pairs are exactly the pairs within
