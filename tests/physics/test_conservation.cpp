@@ -196,7 +196,7 @@ TYPED_TEST(ConservationTest, AngularMomentumOfAnIsolatedCluster) {
     contacts_seen += touching_pairs(engine);
     for (const auto& slot : engine.slots()) {
       sliding_seen += slot.sliding ? 1 : 0;
-      if (slot.overlap > 0.0) max_tangential = std::max(max_tangential, magnitude(slot.torque_on_first) / kRadius);
+      if (slot.overlap > 0.0) max_tangential = std::max(max_tangential, magnitude(slot.normal_cross_tangential));
     }
   }
   // The cluster stayed well inside the box: no grain wrapped, no interaction crossed a face.

@@ -52,8 +52,7 @@ void check_coulomb(const Engine<D>& e, double mu, std::size_t& sliding, std::siz
       EXPECT_LE(norm(ft), mu * fn + 1e-12 * norm(slot.force_on_first));
     }
     if (mu == 0.0) {  // no tangential force: the torques vanish exactly
-      EXPECT_EQ(angular_dot(slot.torque_on_first, slot.torque_on_first), 0.0);
-      EXPECT_EQ(angular_dot(slot.torque_on_second, slot.torque_on_second), 0.0);
+      EXPECT_EQ(angular_dot(slot.normal_cross_tangential, slot.normal_cross_tangential), 0.0);
     }
     if (std::isinf(mu)) {
       EXPECT_FALSE(slot.sliding);

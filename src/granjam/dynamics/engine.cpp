@@ -161,7 +161,7 @@ void Engine<D>::compute_forces() {
       if (histories[s].contact_radius != 0.0) histories[s] = TangentialHistory<D>{};
       continue;
     }
-    PairArms arms;
+    PairArms arms;  // the gather recomputes the same arms from the radius and the overlap
     const ContactKinematics<D> k = pair_contact_kinematics<D>(
         dx, box.affine_velocity(dx), GrainView<D>{v[i], w[i], radius[i], mass[i]},
         GrainView<D>{v[j], w[j], radius[j], mass[j]}, arms);
@@ -169,8 +169,7 @@ void Engine<D>::compute_forces() {
     const ContactForce<D> f = hertz_mindlin_contact(law, k, dt, histories[s]);
     const auto n_cross_ft = cross(k.normal, f.tangential_force);
     slot.force_on_first = f.tangential_force - f.normal_force * k.normal;
-    slot.torque_on_first = arms.first * n_cross_ft;
-    slot.torque_on_second = arms.second * n_cross_ft;
+    slot.normal_cross_tangential = n_cross_ft;
     slot.normal_force = f.normal_force;
     slot.overlap = k.overlap;
     slot.sliding = f.sliding;
@@ -200,15 +199,14 @@ void Engine<D>::compute_forces() {
     Angular<D> torque{};
     for (std::size_t q = neighbors_.incident_begin(p); q < neighbors_.incident_end(p); ++q) {
       const std::int64_t code = neighbors_.incident(q);
-      if (code >= 0) {
-        const ContactSlot<D>& slot = slots_[static_cast<std::size_t>(code)];
+      // (M8): torque (R_p - delta/2) n x F_t on either grain of the pair.
+      const ContactSlot<D>& slot = slots_[static_cast<std::size_t>(code >= 0 ? code : ~code)];
+      const double arm = radius[p] - 0.5 * slot.overlap;
+      if (code >= 0)
         force += slot.force_on_first;
-        torque += slot.torque_on_first;
-      } else {
-        const ContactSlot<D>& slot = slots_[static_cast<std::size_t>(~code)];
+      else
         force -= slot.force_on_first;
-        torque += slot.torque_on_second;
-      }
+      torque += arm * slot.normal_cross_tangential;
     }
     for (std::size_t wi = 0; wi < n_walls; ++wi) {
       const Wall& wall = walls_[wi];

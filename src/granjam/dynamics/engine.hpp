@@ -39,9 +39,8 @@ void validate(const EngineSettings& s);
 /// State of one grain–grain slot (a listed pair) after the last force evaluation.
 template <int D>
 struct ContactSlot {
-  Vec<D> force_on_first{};          ///< F on i (= -F on j)
-  Angular<D> torque_on_first{};     ///< (R_i - delta/2) n x F_t
-  Angular<D> torque_on_second{};    ///< (R_j - delta/2) n x F_t
+  Vec<D> force_on_first{};               ///< F on i (= -F on j)
+  Angular<D> normal_cross_tangential{};  ///< n x F_t; the torques are (R - delta/2) n x F_t on both (M8)
   double normal_force = 0.0;        ///< F_n >= 0
   double overlap = 0.0;             ///< delta; <= 0 when the pair does not touch
   bool sliding = false;

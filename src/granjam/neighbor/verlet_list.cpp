@@ -9,6 +9,90 @@
 
 namespace granjam {
 
+namespace {
+
+/// Grains binned into cells at least one cutoff wide (counting sort, increasing index within a
+/// cell), or no cells at all for small systems (every pair is a candidate); visits the partners
+/// j > i of grain i within the cutoff.
+template <int D>
+class CandidateFinder {
+ public:
+  CandidateFinder(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box, double cutoff)
+      : position_(position), box_(box), cutoff2_(cutoff * cutoff) {
+    const std::size_t n = position.size();
+    int cells_min = 1 << 30;
+    for (int k = 0; k < D; ++k) cells_min = std::min(cells_min, static_cast<int>(box.lengths()[k] / cutoff));
+    use_cells_ = cells_min >= 3 && n >= 64;
+    if (!use_cells_) return;
+    // Cells at least one cutoff wide, and not many more cells than grains (dilute systems).
+    const double cell_size =
+        std::fmax(cutoff, std::pow(box.volume() / static_cast<double>(std::max<std::size_t>(n, 1)), 1.0 / D));
+    std::size_t total = 1;
+    for (int k = 0; k < D; ++k) {
+      cells_[k] = std::max(3, static_cast<int>(box.lengths()[k] / cell_size));  // L / cutoff >= 3 here
+      total *= static_cast<std::size_t>(cells_[k]);
+    }
+    cell_start_.assign(total + 1, 0);
+    std::vector<std::size_t> cell_of(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      cell_of[i] = cell_index(cell_coords(position[i]));
+      ++cell_start_[cell_of[i] + 1];
+    }
+    for (std::size_t c = 0; c < total; ++c) cell_start_[c + 1] += cell_start_[c];
+    members_.resize(n);
+    std::vector<std::size_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) members_[fill[cell_of[i]]++] = static_cast<int>(i);
+  }
+
+  template <typename Visit>
+  void for_each(std::size_t i, Visit&& visit) const {
+    auto consider = [&](int j) {
+      if (j <= static_cast<int>(i)) return;
+      const Vec<D> dx = box_.minimum_image(position_[j] - position_[i]);
+      if (dot(dx, dx) < cutoff2_) visit(j);
+    };
+    if (!use_cells_) {
+      for (std::size_t j = i + 1; j < position_.size(); ++j) consider(static_cast<int>(j));
+      return;
+    }
+    const std::array<int, D> ci = cell_coords(position_[i]);
+    constexpr int stencil = D == 2 ? 9 : 27;
+    for (int s = 0; s < stencil; ++s) {
+      std::array<int, D> cj;
+      int code = s;
+      for (int k = 0; k < D; ++k) {
+        cj[k] = (ci[k] + (code % 3) - 1 + cells_[k]) % cells_[k];
+        code /= 3;
+      }
+      const std::size_t c = cell_index(cj);
+      for (std::size_t m = cell_start_[c]; m < cell_start_[c + 1]; ++m) consider(members_[m]);
+    }
+  }
+
+ private:
+  std::array<int, D> cell_coords(const Vec<D>& x) const {
+    std::array<int, D> c;
+    for (int k = 0; k < D; ++k)
+      c[k] = std::clamp(static_cast<int>(x[k] / box_.lengths()[k] * cells_[k]), 0, cells_[k] - 1);
+    return c;
+  }
+  std::size_t cell_index(const std::array<int, D>& c) const {
+    std::size_t idx = 0;
+    for (int k = D - 1; k >= 0; --k) idx = idx * static_cast<std::size_t>(cells_[k]) + static_cast<std::size_t>(c[k]);
+    return idx;
+  }
+
+  const std::vector<Vec<D>>& position_;
+  const PeriodicBox<D>& box_;
+  double cutoff2_;
+  bool use_cells_ = false;
+  std::array<int, D> cells_{};
+  std::vector<std::size_t> cell_start_;
+  std::vector<int> members_;
+};
+
+}  // namespace
+
 template <int D>
 void VerletList<D>::build(const std::vector<Vec<D>>& position, const std::vector<double>& radius,
                           const PeriodicBox<D>& box, double skin) {
@@ -20,25 +104,27 @@ void VerletList<D>::build(const std::vector<Vec<D>>& position, const std::vector
                                         "use more grains or a smaller skin",
                                         box.min_length(), cutoff_));
   const std::size_t n = position.size();
-  rows_.resize(n);
-  int cells_min = 1 << 30;
-  for (int k = 0; k < D; ++k) cells_min = std::min(cells_min, static_cast<int>(box.lengths()[k] / cutoff_));
-  if (cells_min >= 3 && n >= 64)
-    build_rows_cells(position, box);
-  else
-    build_rows_all_pairs(position, box);
-
+  const CandidateFinder<D> finder(position, box, cutoff_);
+  // Two passes straight into compressed rows (no per-grain scratch): count, then fill and sort.
   row_offset_.assign(n + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) row_offset_[i + 1] = row_offset_[i] + rows_[i].size();
+#pragma omp parallel for schedule(static) if (n > 256)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t count = 0;
+    finder.for_each(i, [&](int) { ++count; });
+    row_offset_[i + 1] = count;
+  }
+  for (std::size_t i = 0; i < n; ++i) row_offset_[i + 1] += row_offset_[i];
   pair_i_.resize(row_offset_[n]);
   pair_j_.resize(row_offset_[n]);
+#pragma omp parallel for schedule(static) if (n > 256)
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t s = row_offset_[i];
-    for (int j : rows_[i]) {
+    finder.for_each(i, [&](int j) {
       pair_i_[s] = static_cast<int>(i);
-      pair_j_[s] = j;
-      ++s;
-    }
+      pair_j_[s++] = j;
+    });
+    std::sort(pair_j_.begin() + static_cast<std::ptrdiff_t>(row_offset_[i]),
+              pair_j_.begin() + static_cast<std::ptrdiff_t>(row_offset_[i + 1]));
   }
   build_incidence();
 
@@ -47,80 +133,6 @@ void VerletList<D>::build(const std::vector<Vec<D>>& position, const std::vector
   for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < D; ++k) reference_reduced_[i][k] = position[i][k] / reference_lengths_[k];
   built_ = true;
-}
-
-template <int D>
-void VerletList<D>::build_rows_cells(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box) {
-  const std::size_t n = position.size();
-  // Cells at least one cutoff wide, and not many more cells than grains (dilute systems).
-  const double cell_size = std::fmax(cutoff_, std::pow(box.volume() / static_cast<double>(std::max<std::size_t>(n, 1)), 1.0 / D));
-  std::array<int, D> cells;
-  std::size_t total = 1;
-  for (int k = 0; k < D; ++k) {
-    cells[k] = std::max(3, static_cast<int>(box.lengths()[k] / cell_size));  // L / cutoff >= 3 here
-    total *= static_cast<std::size_t>(cells[k]);
-  }
-  auto cell_coord = [&](const Vec<D>& x, int k) {
-    int c = static_cast<int>(x[k] / box.lengths()[k] * cells[k]);
-    return std::clamp(c, 0, cells[k] - 1);
-  };
-  auto cell_index = [&](const std::array<int, D>& c) {
-    std::size_t idx = 0;
-    for (int k = D - 1; k >= 0; --k) idx = idx * static_cast<std::size_t>(cells[k]) + static_cast<std::size_t>(c[k]);
-    return idx;
-  };
-  // Counting sort of grains into cells; within a cell grains stay in increasing index order.
-  std::vector<std::size_t> cell_start(total + 1, 0), cell_of(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::array<int, D> c;
-    for (int k = 0; k < D; ++k) c[k] = cell_coord(position[i], k);
-    cell_of[i] = cell_index(c);
-    ++cell_start[cell_of[i] + 1];
-  }
-  for (std::size_t c = 0; c < total; ++c) cell_start[c + 1] += cell_start[c];
-  std::vector<int> members(n);
-  {
-    std::vector<std::size_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) members[fill[cell_of[i]]++] = static_cast<int>(i);
-  }
-  const double cutoff2 = cutoff_ * cutoff_;
-  constexpr int stencil = D == 2 ? 9 : 27;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    auto& row = rows_[i];
-    row.clear();
-    std::array<int, D> ci;
-    for (int k = 0; k < D; ++k) ci[k] = cell_coord(position[i], k);
-    for (int s = 0; s < stencil; ++s) {
-      std::array<int, D> cj;
-      int code = s;
-      for (int k = 0; k < D; ++k) {
-        cj[k] = (ci[k] + (code % 3) - 1 + cells[k]) % cells[k];
-        code /= 3;
-      }
-      const std::size_t c = cell_index(cj);
-      for (std::size_t m = cell_start[c]; m < cell_start[c + 1]; ++m) {
-        const int j = members[m];
-        if (j <= static_cast<int>(i)) continue;
-        const Vec<D> dx = box.minimum_image(position[j] - position[i]);
-        if (dot(dx, dx) < cutoff2) row.push_back(j);
-      }
-    }
-    std::sort(row.begin(), row.end());
-  }
-}
-
-template <int D>
-void VerletList<D>::build_rows_all_pairs(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box) {
-  const std::size_t n = position.size();
-  const double cutoff2 = cutoff_ * cutoff_;
-  for (std::size_t i = 0; i < n; ++i) {
-    rows_[i].clear();
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const Vec<D> dx = box.minimum_image(position[j] - position[i]);
-      if (dot(dx, dx) < cutoff2) rows_[i].push_back(static_cast<int>(j));
-    }
-  }
 }
 
 template <int D>

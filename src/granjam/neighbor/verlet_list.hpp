@@ -40,15 +40,12 @@ class VerletList {
   double cutoff() const { return cutoff_; }
 
  private:
-  void build_rows_cells(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box);
-  void build_rows_all_pairs(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box);
   void build_incidence();
 
   std::vector<std::size_t> row_offset_;
   std::vector<int> pair_i_, pair_j_;
   std::vector<std::size_t> incident_offset_;
   std::vector<std::int64_t> incident_;
-  std::vector<std::vector<int>> rows_;  // scratch, reused between builds
   std::vector<Vec<D>> reference_reduced_;  // x / L at the build
   Vec<D> reference_lengths_{};
   double cutoff_ = 0.0, contact_range_ = 0.0;
