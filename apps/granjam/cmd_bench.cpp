@@ -125,6 +125,7 @@ std::vector<nlohmann::json> run_dim(const BenchOptions& o) {
                           {"pressure_start", pressure_start},
                           {"pressure_end", stress(engine).pressure()},
                           {"neighbor_rebuilds", engine.neighbor_builds() - builds_before},
+                          {"engine_memory_bytes", engine.memory_bytes()},
                           {"packing", source}};
     if (!o.json)
       std::cout << fmt::format(

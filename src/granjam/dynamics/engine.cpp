@@ -288,6 +288,15 @@ void Engine<D>::run(std::uint64_t steps) {
   for (std::uint64_t s = 0; s < steps; ++s) step();
 }
 
+template <int D>
+std::size_t Engine<D>::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  const Particles<D>& p = particles_;
+  return bytes(p.position) + bytes(p.velocity) + bytes(p.angular_velocity) + bytes(p.force) + bytes(p.torque) +
+         bytes(p.radius) + bytes(p.mass) + bytes(p.inverse_mass) + bytes(p.inverse_inertia) + bytes(p.id) +
+         bytes(slots_) + bytes(histories_) + bytes(wall_contacts_) + neighbors_.memory_bytes();
+}
+
 template class Engine<2>;
 template class Engine<3>;
 

@@ -86,6 +86,8 @@ class Engine {
   void set_time_step(double dt);
 
   const VerletList<D>& neighbors() const { return neighbors_; }
+  /// Bytes held by the engine's arrays (grains, slots, histories, neighbour list), capacities.
+  std::size_t memory_bytes() const;
   /// Neighbour-list builds so far, the first one included.
   std::uint64_t neighbor_builds() const { return neighbor_builds_; }
   const std::vector<ContactSlot<D>>& slots() const { return slots_; }

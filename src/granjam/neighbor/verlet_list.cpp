@@ -138,6 +138,8 @@ void VerletList<D>::build(const std::vector<Vec<D>>& position, const std::vector
 template <int D>
 void VerletList<D>::build_incidence() {
   const std::size_t n = particle_count();
+  if (pair_j_.size() >= (std::size_t{1} << 31))
+    throw InputError("--n", "more than 2^31 neighbour pairs: the system is too large for one process");
   incident_offset_.assign(n + 1, 0);
   for (std::size_t s = 0; s < pair_j_.size(); ++s) {
     ++incident_offset_[pair_i_[s] + 1];
@@ -148,8 +150,8 @@ void VerletList<D>::build_incidence() {
   std::vector<std::size_t> fill(incident_offset_.begin(), incident_offset_.end() - 1);
   // Slots in increasing order, so every grain's list is sorted by slot: a fixed gather order.
   for (std::size_t s = 0; s < pair_j_.size(); ++s) {
-    incident_[fill[pair_i_[s]]++] = static_cast<std::int64_t>(s);
-    incident_[fill[pair_j_[s]]++] = ~static_cast<std::int64_t>(s);
+    incident_[fill[pair_i_[s]]++] = static_cast<std::int32_t>(s);
+    incident_[fill[pair_j_[s]]++] = ~static_cast<std::int32_t>(s);
   }
 }
 
@@ -182,6 +184,17 @@ std::vector<std::pair<int, int>> all_pairs_within(const std::vector<Vec<D>>& pos
       if (dot(dx, dx) < cutoff * cutoff) pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
     }
   return pairs;
+}
+
+template <typename T>
+std::size_t capacity_bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+
+template <int D>
+std::size_t VerletList<D>::memory_bytes() const {
+  return capacity_bytes(row_offset_) + capacity_bytes(pair_i_) + capacity_bytes(pair_j_) +
+         capacity_bytes(incident_offset_) + capacity_bytes(incident_) + capacity_bytes(reference_reduced_);
 }
 
 template class VerletList<2>;

@@ -38,6 +38,8 @@ class VerletList {
   std::int64_t incident(std::size_t k) const { return incident_[k]; }
 
   double cutoff() const { return cutoff_; }
+  /// Bytes held by the list's arrays (capacities).
+  std::size_t memory_bytes() const;
 
  private:
   void build_incidence();
@@ -45,7 +47,7 @@ class VerletList {
   std::vector<std::size_t> row_offset_;
   std::vector<int> pair_i_, pair_j_;
   std::vector<std::size_t> incident_offset_;
-  std::vector<std::int64_t> incident_;
+  std::vector<std::int32_t> incident_;  // 32 bits: slot counts stay below 2^31
   std::vector<Vec<D>> reference_reduced_;  // x / L at the build
   Vec<D> reference_lengths_{};
   double cutoff_ = 0.0, contact_range_ = 0.0;
