@@ -47,6 +47,7 @@ add_library(granjam_core
   src/granjam/setup/dense_packing.cpp
   src/granjam/io/lammps_data.cpp
   src/granjam/io/atomic_file.cpp
+  src/granjam/io/visual_formats.cpp
 )
 target_include_directories(granjam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(granjam_core PUBLIC fmt::fmt PRIVATE granjam_warnings)
@@ -61,6 +62,7 @@ add_executable(granjam
   apps/granjam/cmd_impact.cpp
   apps/granjam/cmd_simulate.cpp
   apps/granjam/cmd_bench.cpp
+  apps/granjam/cmd_export.cpp
 )
 target_link_libraries(granjam PRIVATE granjam_core CLI11::CLI11 nlohmann_json::nlohmann_json granjam_warnings)
 install(TARGETS granjam granjam_core)

@@ -8,5 +8,6 @@ namespace granjam::cli {
 void register_impact(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_bench(CLI::App& app);
+void register_export(CLI::App& app);
 
 }  // namespace granjam::cli

@@ -88,6 +88,18 @@ for r in runs:
 else
   fail "bench --json: $(cat "$err") $(head -c 300 "$out")"
 fi
+# export: the cached packing to LAMMPS data (same atoms), XYZ and VTK; bad format rejected.
+"$granjam" bench --dim 3 --n 300 --steps 5 --quiet --cache "$cache" >/dev/null 2>&1
+packing="$cache/standard-3d-n300-v1.data"
+if "$granjam" export "$packing" -o "$cache/copy.data" 2>"$err" && "$granjam" export "$packing" --format xyz -o "$cache/p.xyz" 2>>"$err" &&
+  "$granjam" export "$packing" --format vtk -o "$cache/p.vtk" 2>>"$err" &&
+  [ "$(grep -c . "$cache/p.xyz")" -eq 302 ] && grep -q "^POINTS 300 double" "$cache/p.vtk" &&
+  diff <(tail -n +2 "$packing") <(tail -n +2 "$cache/copy.data") >/dev/null; then
+  passed=$((passed + 1))
+else
+  fail "export: $(cat "$err")"
+fi
+expect_error 2 "--format" export "$packing" --format pdf -o "$cache/x"
 rm -rf "$cache"
 
 # The same seed gives the same bits; another thread count too.

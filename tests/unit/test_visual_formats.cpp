@@ -1,0 +1,76 @@
+// Extended XYZ and VTK exports: read back independently (plain stream parsing), the files hold
+// every grain's position, radius, id and velocity, and the box.
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include "granjam/io/visual_formats.hpp"
+#include "granjam/setup/random_gas.hpp"
+
+namespace granjam {
+namespace {
+
+GasState<3> sample_gas() {
+  GasState<3> gas = random_gas<3>(50, 50e-6, 2500.0, 0.1, 3);
+  std::mt19937_64 rng(3);
+  randomize_velocities(gas.particles, 0.2, rng);
+  return gas;
+}
+
+std::string temp_path(const std::string& name) { return ::testing::TempDir() + "granjam_" + name; }
+
+TEST(VisualFormats, ExtendedXyzHoldsEveryGrain) {
+  const GasState<3> gas = sample_gas();
+  const std::string path = temp_path("export.xyz");
+  io::write_extended_xyz<3>(path, gas.box, gas.particles);
+  std::ifstream in(path);
+  std::size_t n = 0;
+  in >> n;
+  ASSERT_EQ(n, 50u);
+  std::string header;
+  std::getline(in, header);  // rest of line 1
+  std::getline(in, header);
+  EXPECT_NE(header.find("Properties=id:I:1:pos:R:3:radius:R:1:velocity:R:3"), std::string::npos);
+  EXPECT_NE(header.find(fmt::format("{:.17g}", gas.box.lengths()[0])), std::string::npos);
+  for (std::size_t i = 0; i < n; ++i) {
+    long id;
+    double x, y, z, r, vx, vy, vz;
+    ASSERT_TRUE(in >> id >> x >> y >> z >> r >> vx >> vy >> vz) << "grain line " << i;
+    EXPECT_EQ(id, static_cast<long>(gas.particles.id[i]) + 1);
+    EXPECT_EQ(x, gas.particles.position[i][0]);
+    EXPECT_EQ(z, gas.particles.position[i][2]);
+    EXPECT_EQ(r, gas.particles.radius[i]);
+    EXPECT_EQ(vy, gas.particles.velocity[i][1]);
+  }
+  std::remove(path.c_str());
+}
+
+TEST(VisualFormats, VtkPolydataHoldsPointsAndPointData) {
+  const GasState<3> gas = sample_gas();
+  const std::string path = temp_path("export.vtk");
+  io::write_vtk<3>(path, gas.box, gas.particles);
+  std::ifstream in(path);
+  std::stringstream all;
+  all << in.rdbuf();
+  const std::string text = all.str();
+  EXPECT_EQ(text.rfind("# vtk DataFile Version 3.0\n", 0), 0u);
+  for (const char* section : {"DATASET POLYDATA", "POINTS 50 double", "VERTICES 50 100", "POINT_DATA 50",
+                              "SCALARS radius double 1", "SCALARS id int 1", "VECTORS velocity double"})
+    EXPECT_NE(text.find(section), std::string::npos) << section;
+  std::istringstream points(text.substr(text.find("POINTS 50 double") + 17));
+  for (std::size_t i = 0; i < 50; ++i) {
+    double x, y, z;
+    ASSERT_TRUE(points >> x >> y >> z);
+    EXPECT_EQ(y, gas.particles.position[i][1]);
+  }
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace granjam
