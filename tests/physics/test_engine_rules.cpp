@@ -115,6 +115,31 @@ TEST(PeriodicBox, ContactAcrossTheBoundarySeesTheImageShiftAndVelocity) {
   EXPECT_GT(closing * damping_from_restitution(0.5) * std::sqrt(m_eff * kn), 1e-3 * kn * overlap);  // damping visible
 }
 
+// Evaluating forces without a time step (construction, refresh) must not load the tangential
+// springs: only step() advances them, by v_s dt.
+TEST(TangentialHistory, OnlyTimeStepsAddSlip) {
+  const double l = 40 * kR, overlap = 1e-7;
+  PeriodicBox<3> box(Vec<3>{{l, l, l}});
+  Particles<3> p;
+  p.add(Vec<3>{{0.5 * l, 0.5 * l, 0.5 * l}}, kR, 2500.0);
+  p.add(Vec<3>{{0.5 * l + 2 * kR - overlap, 0.5 * l, 0.5 * l}}, kR, 2500.0);
+  p.velocity[1] = Vec<3>{{0.0, 1e-3, 0.0}};  // sliding past grain 0 along y
+  EngineSettings s;
+  s.friction = std::numeric_limits<double>::infinity();
+  s.restitution = 1.0;
+  s.time_step = 1e-9;
+  Engine<3> e(s, box, std::move(p));
+  EXPECT_EQ(norm(e.histories().at(0).elastic_force), 0.0) << "construction added slip";
+  e.refresh();
+  e.refresh();
+  EXPECT_EQ(norm(e.histories().at(0).elastic_force), 0.0) << "refresh added slip";
+  e.step();
+  const double k_t = 8.0 * effective_moduli(Material::glass(), Material::glass()).shear *
+                     std::sqrt(0.5 * kR * e.slots().at(0).overlap);
+  // one step of relative slip 1e-3 m/s (half-step velocity, barely changed by the contact force)
+  EXPECT_NEAR(e.histories().at(0).elastic_force[1] / (k_t * 1e-3 * 1e-9), 1.0, 1e-3);
+}
+
 TEST(BackgroundDamping, FreeGrainDecaysExponentially) {
   const double gamma = 2e4, dt = 1e-8;
   PeriodicBox<2> box(Vec<2>{{1e-3, 1e-3}});

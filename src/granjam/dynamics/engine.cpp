@@ -57,7 +57,7 @@ Engine<D>::Engine(const EngineSettings& settings, const PeriodicBox<D>& box, Par
   }
   wall_contacts_.assign(particles_.size() * walls_.size(), WallContact<D>{});
   rebuild_neighbors();
-  compute_forces();
+  compute_forces(0.0);
 }
 
 template <int D>
@@ -70,7 +70,7 @@ template <int D>
 void Engine<D>::refresh() {
   for (auto& x : particles_.position) x = box_.wrap(x);
   if (neighbors_.needs_rebuild(particles_.position, box_)) rebuild_neighbors();
-  compute_forces();
+  compute_forces(0.0);
 }
 
 template <int D>
@@ -129,7 +129,7 @@ void Engine<D>::rebuild_neighbors() {
 }
 
 template <int D>
-void Engine<D>::compute_forces() {
+void Engine<D>::compute_forces(double history_dt) {
   // Local restrict-qualified views: the slot stores below must not force reloads of the inputs.
   const Vec<D>* __restrict x = particles_.position.data();
   const Vec<D>* __restrict v = particles_.velocity.data();
@@ -142,7 +142,7 @@ void Engine<D>::compute_forces() {
   TangentialHistory<D>* __restrict histories = histories_.data();
   const PeriodicBox<D> box = box_;
   const ContactLawParams law = pair_law_;
-  const double dt = settings_.time_step;
+  const double dt = history_dt;
   const double overlap_limit = settings_.max_overlap_fraction;
   const std::size_t m = slots_.size();
   bool runaway = false;
@@ -182,10 +182,10 @@ void Engine<D>::compute_forces() {
         throw BlowUpError(fmt::format(
             "blow-up at step {}: grains {} and {} overlap by {:.3g} of the smaller radius (limit {}); "
             "reduce --time-step (now {:.3g} s) or the loading rate",
-            step_, i, j, ratio, overlap_limit, dt));
+            step_, i, j, ratio, overlap_limit, settings_.time_step));
     }
     throw BlowUpError(fmt::format("blow-up at step {}: a grain position became NaN; reduce --time-step (now {:.3g} s)",
-                                  step_, dt));
+                                  step_, settings_.time_step));
   }
 
   // 2. Each grain gathers its slots in slot order, then its wall contacts and damping.
@@ -241,7 +241,7 @@ void Engine<D>::compute_forces() {
   if (wall_runaway)
     throw BlowUpError(fmt::format("blow-up at step {}: a grain overlaps a wall by more than {} of its radius; "
                                   "reduce --time-step (now {:.3g} s)",
-                                  step_, overlap_limit, dt));
+                                  step_, overlap_limit, settings_.time_step));
 }
 
 template <int D>
@@ -279,7 +279,7 @@ void Engine<D>::step() {
   ++step_;
   time_ += dt;
   if (neighbors_.needs_rebuild(particles_.position, box_)) rebuild_neighbors();
-  compute_forces();
+  compute_forces(dt);
   kick(0.5 * dt);
 }
 

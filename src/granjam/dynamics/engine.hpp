@@ -67,7 +67,8 @@ class Engine {
   void step();
   void run(std::uint64_t steps);
 
-  /// Recomputes forces after the caller changed the state (positions, velocities, box).
+  /// Recomputes forces after the caller changed the state (positions, velocities, box); no time
+  /// passes, so the tangential springs are carried onto the new geometry but not incremented.
   void refresh();
 
   const Particles<D>& particles() const { return particles_; }
@@ -97,7 +98,10 @@ class Engine {
 
  private:
   void rebuild_neighbors();
-  void compute_forces();
+  /// Forces, torques and slots at the current state. The tangential springs advance by
+  /// v_s * history_dt: the time step inside step(), 0 for an evaluation where no time passed
+  /// (construction, refresh()), so that re-evaluating a state never adds slip.
+  void compute_forces(double history_dt);
   void kick(double half_dt);
   void drift(double dt);
 
