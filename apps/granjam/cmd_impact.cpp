@@ -65,7 +65,10 @@ nlohmann::json to_json(const ImpactResult& r, const ImpactOptions& o) {
 
 void register_impact(CLI::App& app) {
   auto o = std::make_shared<ImpactOptions>();
-  auto* cmd = app.add_subcommand("impact", "Resolve one two-body collision and report the contact");
+  auto* cmd = app.add_subcommand(
+      "impact",
+      "Resolve one two-body collision and report the contact. Grain 1 moves along +x towards grain 2 (at rest) or a "
+      "wall; velocities are reported in that frame, normal component first");
   o->material.add_to(*cmd);
   cmd->add_option("--dim", o->dim, "dimension, 2 or 3")->capture_default_str();
   cmd->add_option("--radius", o->radius, "radius of grain 1 [m]")->capture_default_str();
