@@ -57,7 +57,7 @@ Engine<D>::Engine(const EngineSettings& settings, const PeriodicBox<D>& box, Par
   }
   wall_contacts_.assign(particles_.size() * walls_.size(), WallContact<D>{});
   rebuild_neighbors();
-  compute_forces(0.0);
+  compute_forces(0.0, 0.0);
 }
 
 template <int D>
@@ -70,7 +70,7 @@ template <int D>
 void Engine<D>::refresh() {
   for (auto& x : particles_.position) x = box_.wrap(x);
   if (neighbors_.needs_rebuild(particles_.position, box_)) rebuild_neighbors();
-  compute_forces(0.0);
+  compute_forces(0.0, 0.0);
 }
 
 template <int D>
@@ -129,7 +129,7 @@ void Engine<D>::rebuild_neighbors() {
 }
 
 template <int D>
-void Engine<D>::compute_forces(double history_dt) {
+void Engine<D>::compute_forces(double history_dt, double half_kick) {
   // Local restrict-qualified views: the slot stores below must not force reloads of the inputs.
   const Vec<D>* __restrict x = particles_.position.data();
   const Vec<D>* __restrict v = particles_.velocity.data();
@@ -237,6 +237,10 @@ void Engine<D>::compute_forces(double history_dt) {
     }
     particles_.force[p] = force;
     particles_.torque[p] = torque;
+    if (half_kick != 0.0) {  // velocity Verlet's second half kick, fused into the gather
+      particles_.velocity[p] += (half_kick * particles_.inverse_mass[p]) * force;
+      particles_.angular_velocity[p] += (half_kick * particles_.inverse_inertia[p]) * torque;
+    }
   }
   if (wall_runaway)
     throw BlowUpError(fmt::format("blow-up at step {}: a grain overlaps a wall by more than {} of its radius; "
@@ -245,26 +249,18 @@ void Engine<D>::compute_forces(double history_dt) {
 }
 
 template <int D>
-void Engine<D>::kick(double half_dt) {
+void Engine<D>::kick_and_drift(double dt) {
   auto& p = particles_;
   const std::size_t n = p.size();
-#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.velocity[i] += (half_dt * p.inverse_mass[i]) * p.force[i];
-    p.angular_velocity[i] += (half_dt * p.inverse_inertia[i]) * p.torque[i];
-  }
-}
-
-template <int D>
-void Engine<D>::drift(double dt) {
-  auto& p = particles_;
-  const std::size_t n = p.size();
+  const double half_dt = 0.5 * dt;
   const Vec<D> stretch = box_.deformation_factors(dt);
   bool deforming = false;
   for (int k = 0; k < D; ++k) deforming = deforming || stretch[k] != 1.0;
   if (deforming) box_.scale_lengths(stretch);
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
+    p.velocity[i] += (half_dt * p.inverse_mass[i]) * p.force[i];
+    p.angular_velocity[i] += (half_dt * p.inverse_inertia[i]) * p.torque[i];
     Vec<D> xi = p.position[i] + dt * p.velocity[i];
     if (deforming) xi = hadamard(xi, stretch);  // affine remap: x -> x L(t+dt)/L(t)
     p.position[i] = box_.wrap(xi);
@@ -274,13 +270,11 @@ void Engine<D>::drift(double dt) {
 template <int D>
 void Engine<D>::step() {
   const double dt = settings_.time_step;
-  kick(0.5 * dt);
-  drift(dt);
+  kick_and_drift(dt);  // first half kick, then the drift
   ++step_;
   time_ += dt;
   if (neighbors_.needs_rebuild(particles_.position, box_)) rebuild_neighbors();
-  compute_forces(dt);
-  kick(0.5 * dt);
+  compute_forces(dt, 0.5 * dt);  // forces, then the second half kick
 }
 
 template <int D>

@@ -100,10 +100,11 @@ class Engine {
   void rebuild_neighbors();
   /// Forces, torques and slots at the current state. The tangential springs advance by
   /// v_s * history_dt: the time step inside step(), 0 for an evaluation where no time passed
-  /// (construction, refresh()), so that re-evaluating a state never adds slip.
-  void compute_forces(double history_dt);
-  void kick(double half_dt);
-  void drift(double dt);
+  /// (construction, refresh()), so that re-evaluating a state never adds slip. A non-zero
+  /// `half_kick` then applies velocity Verlet's second half kick with the new forces.
+  void compute_forces(double history_dt, double half_kick);
+  /// First half kick and drift (with the affine remap and the periodic wrap) in one pass.
+  void kick_and_drift(double dt);
 
   EngineSettings settings_;
   PeriodicBox<D> box_;
