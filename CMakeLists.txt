@@ -15,6 +15,7 @@ option(GRANJAM_NATIVE "Optimise for the build machine's processor (-march=native
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
 if(GRANJAM_OPENMP)
   find_package(OpenMP REQUIRED)
 endif()
@@ -48,9 +49,12 @@ add_library(granjam_core
   src/granjam/io/lammps_data.cpp
   src/granjam/io/atomic_file.cpp
   src/granjam/io/visual_formats.cpp
+  src/granjam/io/packing_file.cpp
 )
 target_include_directories(granjam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(granjam_core PUBLIC fmt::fmt PRIVATE granjam_warnings)
+target_include_directories(granjam_core PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(granjam_core PRIVATE ${HDF5_C_LIBRARIES})
 if(GRANJAM_OPENMP)
   target_link_libraries(granjam_core PUBLIC OpenMP::OpenMP_CXX)
 endif()

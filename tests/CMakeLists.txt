@@ -23,3 +23,4 @@ add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli
 set_tests_properties(cli_contract PROPERTIES LABELS cli)
 granjam_test(test_lammps_data unit unit/test_lammps_data.cpp)
 granjam_test(test_visual_formats unit unit/test_visual_formats.cpp)
+granjam_test(test_packing_file unit unit/test_packing_file.cpp)
