@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(granjam VERSION 0.1.0 DESCRIPTION "Jammed packings of frictional grains" LANGUAGES CXX)
+project(granjam VERSION 0.1.0 DESCRIPTION "Jammed packings of frictional grains" LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
