@@ -69,14 +69,9 @@ inline double hertz_normal_force(double youngs_eff, double radius_eff, double ov
 inline double hertz_normal_energy(double youngs_eff, double radius_eff, double overlap) {
   return 8.0 / 15.0 * youngs_eff * std::sqrt(radius_eff * overlap) * overlap * overlap;
 }
-/// (M4) Mindlin tangential stiffness k_t = 8 G* sqrt(R* delta)  (Mindlin 1949).
-inline double mindlin_tangential_stiffness(double shear_eff, double radius_eff, double overlap) {
-  return 8.0 * shear_eff * std::sqrt(radius_eff * overlap);
-}
-/// Energy stored in the Mindlin spring, |F_e|^2 / (2 k_t).
+/// Energy stored in the Mindlin spring, |F_e|^2 / (2 k_t), with k_t = 8 G* a (M4).
 template <int D>
-double mindlin_tangential_energy(const TangentialHistory<D>& h, double shear_eff, double radius_eff) {
-  (void)radius_eff;
+double mindlin_tangential_energy(const TangentialHistory<D>& h, double shear_eff) {
   if (h.contact_radius <= 0.0) return 0.0;
   return 0.5 * dot(h.elastic_force, h.elastic_force) / (8.0 * shear_eff * h.contact_radius);
 }
@@ -142,7 +137,7 @@ GRANJAM_INLINE ContactForce<D> hertz_mindlin_contact(const ContactLawParams& p, 
   }
   // (M4)-(M6) incremental Mindlin spring on the tangential slip velocity, plus damping.
   const Vec<D> slip_velocity = k.relative_velocity - normal_speed * k.normal;
-  const double tangential_stiffness = 8.0 * p.shear_eff * contact_radius;
+  const double tangential_stiffness = 8.0 * p.shear_eff * contact_radius;  // (M4) k_t = 8 G* sqrt(R* delta)
   Vec<D> elastic = carry_tangential_history(history, k, contact_radius, dt) + (tangential_stiffness * dt) * slip_velocity;
   Vec<D> total = elastic + (normal_damping * p.tangential_damping_ratio) * slip_velocity;
   // (M7) Coulomb: |F_t| <= mu F_n on the total tangential force. When sliding, the total is

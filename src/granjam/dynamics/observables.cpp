@@ -21,14 +21,14 @@ ElasticEnergy elastic_energy(const Engine<D>& e) {
     if (!(slots[s].overlap > 0.0)) continue;
     const double r_eff = effective_harmonic(p.radius[e.neighbors().first(s)], p.radius[e.neighbors().second(s)]);
     u.normal += hertz_normal_energy(e.pair_law().youngs_eff, r_eff, slots[s].overlap);
-    u.tangential += mindlin_tangential_energy(e.histories()[s], e.pair_law().shear_eff, r_eff);
+    u.tangential += mindlin_tangential_energy(e.histories()[s], e.pair_law().shear_eff);
   }
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::size_t w = 0; w < e.walls().size(); ++w) {
       const WallContact<D>& c = e.wall_contact(i, w);
       if (!(c.overlap > 0.0)) continue;
       u.normal += hertz_normal_energy(e.wall_law().youngs_eff, p.radius[i], c.overlap);
-      u.tangential += mindlin_tangential_energy(c.history, e.wall_law().shear_eff, p.radius[i]);
+      u.tangential += mindlin_tangential_energy(c.history, e.wall_law().shear_eff);
     }
   return u;
 }
