@@ -24,3 +24,9 @@ set_tests_properties(cli_contract PROPERTIES LABELS cli)
 granjam_test(test_lammps_data unit unit/test_lammps_data.cpp)
 granjam_test(test_visual_formats unit unit/test_visual_formats.cpp)
 granjam_test(test_packing_file unit unit/test_packing_file.cpp)
+
+# h5py (Debian's python3-h5py, in /usr/bin/python3) reads a packing file that granjam wrote.
+add_test(NAME packing_h5py
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_h5py_check.sh
+                 $<TARGET_FILE:test_packing_file> ${CMAKE_CURRENT_SOURCE_DIR}/python/test_h5py_reads.py)
+set_tests_properties(packing_h5py PROPERTIES LABELS unit SKIP_RETURN_CODE 77 ENVIRONMENT OMP_NUM_THREADS=1)

@@ -1,1 +1,392 @@
+// Tests of the HDF5 packing file (io/packing_file.hpp).
+//
+//   * Round trip (2D, 3D): a random gas with velocities, spins and metadata (mu = +inf, an
+//     integer seed, a string) written and read back is bit for bit the same; grains given out of
+//     id order come back sorted by id; a packing without contacts (M = 0) works.
+//   * contacts_from_engine on a compressed frictional gas large enough (N = 1500) for the engine
+//     to reorder its grains: after a write/read, every listed contact overlaps according to the
+//     file's own positions and radii, every overlapping pair of the file is listed, pairs are
+//     i < j and sorted, normal forces are the engine's, |F_t| <= mu F_n.
+//   * Errors: a missing file, a non-HDF5 file and a wrong dim throw InputError naming the path.
+//   * Atomic write: writing into a missing directory throws and leaves nothing; a failed write
+//     leaves no temporary file.
+//   * When GRANJAM_H5_SAMPLE is set, a small 3D packing is written there for the h5py check
+//     (tests/python/test_h5py_reads.py).
+//
+// Suites are named packing_* so that `ctest -R packing` selects all of them.
 #include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "granjam/dynamics/engine.hpp"
+#include "granjam/dynamics/time_step_advisor.hpp"
+#include "granjam/io/packing_file.hpp"
+#include "granjam/setup/random_gas.hpp"
+#include "granjam/util/errors.hpp"
+#include "support/dimensions.hpp"
+
+namespace granjam {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kRadius = 50e-6;
+
+/// A fresh directory under the system temporary directory, removed with its content at the end.
+class TempDir {
+ public:
+  TempDir() {
+    static std::atomic<int> counter{0};
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const std::string name = info != nullptr ? fmt::format("{}_{}", info->test_suite_name(), info->name()) : "t";
+    std::string clean;
+    for (char ch : name) clean += (std::isalnum(static_cast<unsigned char>(ch)) != 0) ? ch : '_';
+    path_ = fs::temp_directory_path() /
+            fmt::format("granjam_packing_{}_{}_{}", static_cast<long>(::getpid()), counter.fetch_add(1), clean);
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  std::vector<std::string> entries() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+ private:
+  fs::path path_;
+};
+
+template <typename T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+template <int D>
+void set_random_spins(Particles<D>& p, std::mt19937_64& rng) {
+  for (auto& w : p.angular_velocity) {
+    if constexpr (D == 2) {
+      w = 1e4 * (2.0 * uniform01(rng) - 1.0);
+    } else {
+      for (int k = 0; k < 3; ++k) w[k] = 1e4 * (2.0 * uniform01(rng) - 1.0);
+    }
+  }
+}
+
+io::PackingMetadata sample_metadata() {
+  io::PackingMetadata m;
+  m.numbers["mu"] = std::numeric_limits<double>::infinity();
+  m.numbers["restitution"] = 0.5;
+  m.numbers["pressure"] = 1.0 / 3.0;
+  m.numbers["tiny"] = 5e-324;  // a subnormal survives too
+  m.integers["seed"] = 12345678901234LL;
+  m.integers["negative"] = -7;
+  m.strings["protocol"] = "compress then relax";
+  m.strings["unicode"] = "µ = ∞, grains";
+  m.strings["empty"] = "";
+  return m;
+}
+
+/// A random gas with velocities and spins, grains given in a shuffled (non-id) order.
+template <int D>
+io::Packing<D> random_packing(std::size_t n, std::uint64_t seed) {
+  GasState<D> gas = random_gas<D>(n, kRadius, 2500.0, D == 3 ? 0.3 : 0.45, seed);
+  std::mt19937_64 rng(seed + 1);
+  randomize_velocities(gas.particles, 0.7, rng);
+  set_random_spins(gas.particles, rng);
+  io::Packing<D> p;
+  p.box = gas.box;
+  p.particles = std::move(gas.particles);
+  p.metadata = sample_metadata();
+  return p;
+}
+
+template <typename Dim>
+class packing_round_trip : public ::testing::Test {};
+TYPED_TEST_SUITE(packing_round_trip, testing_support::Dimensions, testing_support::DimensionName);
+
+TYPED_TEST(packing_round_trip, is_bitwise_identical) {
+  constexpr int D = TypeParam::value;
+  TempDir dir;
+  const std::string path = dir.file("state.h5");
+  io::Packing<D> p = random_packing<D>(300, 11);
+  // A few hand-made contacts (the contact datasets are compared as they are).
+  p.contacts.pairs = {{{0, 5}}, {{2, 3}}, {{7, 299}}};
+  p.contacts.normal_force = {1.5e-3, 0.0, 2.0 / 3.0};
+  Vec<D> t;
+  for (int a = 0; a < D; ++a) t[a] = 0.1 * (a + 1) / 3.0;
+  p.contacts.tangential_force = {t, -t, t * 1e-20};
+  p.contacts.sliding = {1, 0, 1};
+
+  io::Packing<D> sorted = p;  // the grains as they should come back: in id order
+  // Hand the writer the grains in a shuffled order: it must sort them by id.
+  std::vector<std::uint32_t> order(p.particles.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(k);
+  std::mt19937_64 rng(5);
+  std::shuffle(order.begin(), order.end(), rng);
+  p.particles.permute(order);
+
+  io::write_packing(path, p);
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"state.h5"});
+  EXPECT_EQ(io::packing_dimension(path), D);
+  const io::Packing<D> q = io::read_packing<D>(path);
+
+  EXPECT_TRUE(same_bits(std::vector<Vec<D>>{sorted.box.lengths()}, std::vector<Vec<D>>{q.box.lengths()}));
+  EXPECT_TRUE(same_bits(sorted.particles.position, q.particles.position));
+  EXPECT_TRUE(same_bits(sorted.particles.radius, q.particles.radius));
+  EXPECT_TRUE(same_bits(sorted.particles.velocity, q.particles.velocity));
+  EXPECT_TRUE(same_bits(sorted.particles.angular_velocity, q.particles.angular_velocity));
+  EXPECT_TRUE(same_bits(sorted.particles.mass, q.particles.mass));
+  EXPECT_TRUE(same_bits(sorted.particles.id, q.particles.id));
+  EXPECT_TRUE(same_bits(sorted.particles.inverse_mass, q.particles.inverse_mass));
+  EXPECT_EQ(q.particles.force.size(), q.particles.size());
+  EXPECT_EQ(q.particles.torque.size(), q.particles.size());
+  for (std::size_t k = 0; k < q.particles.size(); ++k) {
+    const double expected = 1.0 / (0.4 * q.particles.mass[k] * q.particles.radius[k] * q.particles.radius[k]);
+    EXPECT_NEAR(q.particles.inverse_inertia[k], expected, 1e-12 * expected);
+  }
+
+  EXPECT_EQ(q.contacts.pairs, sorted.contacts.pairs);
+  EXPECT_TRUE(same_bits(q.contacts.normal_force, sorted.contacts.normal_force));
+  EXPECT_TRUE(same_bits(q.contacts.tangential_force, sorted.contacts.tangential_force));
+  EXPECT_EQ(q.contacts.sliding, sorted.contacts.sliding);
+
+  EXPECT_EQ(q.metadata.integers, sorted.metadata.integers);
+  EXPECT_EQ(q.metadata.strings, sorted.metadata.strings);
+  ASSERT_EQ(q.metadata.numbers.size(), sorted.metadata.numbers.size());
+  for (const auto& [name, value] : sorted.metadata.numbers) {
+    ASSERT_EQ(q.metadata.numbers.count(name), 1u) << name;
+    EXPECT_TRUE(same_bits(q.metadata.numbers.at(name), value)) << name;
+  }
+  EXPECT_TRUE(std::isinf(q.metadata.numbers.at("mu")));
+  EXPECT_EQ(q.metadata.integers.count("dim"), 0u);
+}
+
+TYPED_TEST(packing_round_trip, without_contacts_and_metadata_dim_is_overridden) {
+  constexpr int D = TypeParam::value;
+  TempDir dir;
+  const std::string path = dir.file("empty.h5");
+  io::Packing<D> p = random_packing<D>(20, 3);
+  p.metadata.integers["dim"] = 7;  // ignored: dim is always D
+  io::write_packing(path, p);
+  EXPECT_EQ(io::packing_dimension(path), D);
+  const io::Packing<D> q = io::read_packing<D>(path);
+  EXPECT_EQ(q.contacts.size(), 0u);
+  EXPECT_TRUE(q.contacts.normal_force.empty());
+  EXPECT_TRUE(q.contacts.tangential_force.empty());
+  EXPECT_TRUE(q.contacts.sliding.empty());
+  EXPECT_TRUE(same_bits(p.particles.position, q.particles.position));
+  EXPECT_EQ(q.metadata.integers.count("dim"), 0u);
+
+  // Overwriting an existing file replaces it.
+  io::Packing<D> r = random_packing<D>(40, 4);
+  io::write_packing(path, r);
+  EXPECT_EQ(io::read_packing<D>(path).particles.size(), 40u);
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"empty.h5"});
+}
+
+// ---------------------------------------------------------------------------------------------
+
+template <int D>
+Engine<D> compressed_engine(std::size_t n, double mu, std::uint64_t seed) {
+  const Material glass = Material::glass();
+  GasState<D> gas = random_gas<D>(n, kRadius, glass.density, D == 3 ? 0.35 : 0.5, seed);
+  std::mt19937_64 rng(seed + 1);
+  randomize_velocities(gas.particles, 0.5, rng);
+  gas.box.set_isotropic_strain_rate(-2e4);
+  EngineSettings s;
+  s.material = glass;
+  s.friction = mu;
+  s.restitution = 0.5;
+  s.time_step = advise_time_step(glass, kRadius, 2.0, 0.0).time_step;
+  return Engine<D>(s, gas.box, std::move(gas.particles));
+}
+
+template <typename Dim>
+class packing_contacts : public ::testing::Test {};
+TYPED_TEST_SUITE(packing_contacts, testing_support::Dimensions, testing_support::DimensionName);
+
+TYPED_TEST(packing_contacts, match_the_geometry_of_the_file) {
+  constexpr int D = TypeParam::value;
+  constexpr double mu = 0.3;
+  constexpr std::size_t n = 1500;  // >= 1024: the engine reorders its grains spatially
+  Engine<D> e = compressed_engine<D>(n, mu, 21);
+  e.run(1000);
+
+  const auto& ep = e.particles();
+  bool reordered = false;
+  for (std::size_t k = 0; k < ep.size(); ++k) reordered = reordered || ep.id[k] != k;
+  EXPECT_TRUE(reordered) << "the engine did not reorder its grains: the test misses its point";
+
+  // Engine slot normal forces by stable-id pair, for comparison.
+  std::map<std::pair<std::uint32_t, std::uint32_t>, double> engine_fn;
+  for (std::size_t s = 0; s < e.slots().size(); ++s) {
+    if (!(e.slots()[s].overlap > 0.0)) continue;
+    std::uint32_t a = ep.id[e.neighbors().first(s)], b = ep.id[e.neighbors().second(s)];
+    if (a > b) std::swap(a, b);
+    engine_fn[{a, b}] = e.slots()[s].normal_force;
+  }
+  ASSERT_GT(engine_fn.size(), 100u);
+
+  io::Packing<D> p;
+  p.box = e.box();
+  p.particles = e.particles();
+  p.contacts = io::contacts_from_engine(e);
+  p.metadata.numbers["mu"] = mu;
+  EXPECT_EQ(p.contacts.size(), engine_fn.size());
+
+  TempDir dir;
+  const std::string path = dir.file("jammed.h5");
+  io::write_packing(path, p);
+  const io::Packing<D> q = io::read_packing<D>(path);
+  const auto& x = q.particles.position;
+  const auto& r = q.particles.radius;
+  for (std::size_t k = 0; k < q.particles.size(); ++k) ASSERT_EQ(q.particles.id[k], k);
+
+  // Listed contacts: i < j, sorted, overlapping in the file's geometry, engine's F_n, Coulomb.
+  std::size_t sliding = 0;
+  for (std::size_t c = 0; c < q.contacts.size(); ++c) {
+    const auto [i, j] = q.contacts.pairs[c];
+    ASSERT_LT(i, j);
+    if (c > 0) {
+      ASSERT_LT(q.contacts.pairs[c - 1], q.contacts.pairs[c]);
+    }
+    const double dist = norm(q.box.minimum_image(x[j] - x[i]));
+    EXPECT_GT(r[i] + r[j] - dist, 0.0) << "contact " << i << " " << j;
+    ASSERT_EQ(engine_fn.count({i, j}), 1u);
+    EXPECT_EQ(q.contacts.normal_force[c], engine_fn.at({i, j}));
+    const double fn = q.contacts.normal_force[c];
+    EXPECT_LE(norm(q.contacts.tangential_force[c]), mu * fn * (1.0 + 1e-9) + 1e-300);
+    // The stored tangential force is orthogonal to the normal (it is a tangential force).
+    const Vec<D> unit = q.box.minimum_image(x[j] - x[i]) * (1.0 / dist);
+    EXPECT_LE(std::abs(dot(q.contacts.tangential_force[c], unit)), 1e-9 * fn + 1e-300);
+    sliding += q.contacts.sliding[c];
+  }
+  EXPECT_GT(sliding, 0u);
+  std::cout << "[ info ] " << D << "D: " << q.contacts.size() << " contacts, " << sliding << " sliding\n";
+
+  // Every overlapping pair of the file is listed (brute force over all pairs).
+  std::size_t overlapping = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = i + 1; j < x.size(); ++j) {
+      if (r[i] + r[j] - norm(q.box.minimum_image(x[j] - x[i])) > 0.0) {
+        ++overlapping;
+        const std::array<std::uint32_t, 2> key{static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j)};
+        EXPECT_TRUE(std::binary_search(q.contacts.pairs.begin(), q.contacts.pairs.end(), key))
+            << "unlisted overlap " << i << " " << j;
+      }
+    }
+  EXPECT_EQ(overlapping, q.contacts.size());
+}
+
+// ---------------------------------------------------------------------------------------------
+
+void expect_input_error_naming(const std::function<void()>& f, const std::string& path, const std::string& word) {
+  try {
+    f();
+    ADD_FAILURE() << "no InputError for " << path;
+  } catch (const InputError& err) {
+    const std::string what = err.what();
+    EXPECT_NE(what.find(path), std::string::npos) << what;
+    EXPECT_NE(what.find(word), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    EXPECT_EQ(err.parameter(), path);
+  }
+}
+
+TEST(packing_errors, missing_file_not_hdf5_and_wrong_dim) {
+  TempDir dir;
+  const std::string missing = dir.file("missing.h5");
+  expect_input_error_naming([&] { (void)io::read_packing<3>(missing); }, missing, "No such file");
+  expect_input_error_naming([&] { (void)io::packing_dimension(missing); }, missing, "No such file");
+
+  const std::string text = dir.file("text.h5");
+  std::ofstream(text) << "not an HDF5 file\n";
+  expect_input_error_naming([&] { (void)io::read_packing<2>(text); }, text, "not an HDF5 file");
+
+  const std::string two = dir.file("two.h5");
+  io::write_packing(two, random_packing<2>(10, 1));
+  expect_input_error_naming([&] { (void)io::read_packing<3>(two); }, two, "dim is 2, expected 3");
+  EXPECT_EQ(io::packing_dimension(two), 2);
+}
+
+TEST(packing_errors, writing_into_a_missing_directory_leaves_nothing) {
+  TempDir dir;
+  const std::string path = dir.file("no/such/dir/state.h5");
+  try {
+    io::write_packing(path, random_packing<3>(10, 2));
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& err) {
+    EXPECT_NE(std::string(err.what()).find(path), std::string::npos) << err.what();
+  }
+  EXPECT_TRUE(dir.entries().empty());
+  EXPECT_FALSE(fs::exists(path));
+}
+
+TEST(packing_errors, a_failed_write_keeps_the_old_file_and_removes_the_temporary) {
+  TempDir dir;
+  const std::string path = dir.file("state.h5");
+  io::write_packing(path, random_packing<2>(10, 1));
+  io::Packing<2> bad = random_packing<2>(12, 2);
+  bad.metadata.strings["mu"] = "duplicate of a number";  // the same name twice: the write fails
+  EXPECT_THROW(io::write_packing(path, bad), std::runtime_error);
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"state.h5"});
+  EXPECT_EQ(io::read_packing<2>(path).particles.size(), 10u);
+
+  io::Packing<2> inconsistent = random_packing<2>(12, 2);
+  inconsistent.contacts.pairs = {{{0, 12}}};
+  inconsistent.contacts.normal_force = {1.0};
+  inconsistent.contacts.tangential_force = {Vec<2>{}};
+  inconsistent.contacts.sliding = {0};
+  EXPECT_THROW(io::write_packing(path, inconsistent), std::runtime_error);
+  EXPECT_EQ(dir.entries(), std::vector<std::string>{"state.h5"});
+}
+
+// Writes the sample read by tests/python/test_h5py_reads.py (through run_h5py_check.sh).
+TEST(packing_sample, write_for_h5py) {
+  const char* target = std::getenv("GRANJAM_H5_SAMPLE");
+  if (target == nullptr || *target == '\0') GTEST_SKIP() << "GRANJAM_H5_SAMPLE not set";
+  Engine<3> e = compressed_engine<3>(200, 0.3, 8);
+  e.run(300);
+  io::Packing<3> p;
+  p.box = e.box();
+  p.particles = e.particles();
+  p.contacts = io::contacts_from_engine(e);
+  p.metadata = sample_metadata();
+  io::write_packing(target, p);
+  std::cout << "[ info ] wrote " << target << ": " << p.particles.size() << " grains, " << p.contacts.size()
+            << " contacts\n";
+}
+
+}  // namespace
+}  // namespace granjam
