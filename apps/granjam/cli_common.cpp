@@ -1,7 +1,10 @@
 #include "cli_common.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
+
+#include <unistd.h>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -67,6 +70,17 @@ void apply_threads(const std::optional<int>& threads) {
 #ifdef _OPENMP
   omp_set_num_threads(*threads);
 #endif
+}
+
+void require_writable_output(const std::string& option, const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
+  std::error_code ec;
+  if (path.empty() || !fs::is_directory(dir, ec))
+    throw InputError(option, "cannot write '" + path + "': directory '" + dir.string() + "' does not exist");
+  if (::access(dir.c_str(), W_OK) != 0)
+    throw InputError(option, "cannot write '" + path + "': directory '" + dir.string() + "' is not writable");
+  if (fs::is_directory(path, ec)) throw InputError(option, "cannot write '" + path + "': it is a directory");
 }
 
 nlohmann::json friction_json(double mu) {

@@ -31,6 +31,10 @@ void add_threads_option(CLI::App& app, std::optional<int>& threads);
 /// Throws InputError("--threads") for a count below 1.
 void apply_threads(const std::optional<int>& threads);
 
+/// Checks before any work starts that `path` can be created: its directory exists and is
+/// writable. Throws InputError(option).
+void require_writable_output(const std::string& option, const std::string& path);
+
 /// JSON has no infinity: friction inf is written as the string "inf".
 nlohmann::json friction_json(double mu);
 

@@ -1,6 +1,7 @@
-// granjam export: a packing to another code's or a viewer's format. Input for now: a LAMMPS data
-// file (atom_style sphere), e.g. the benchmark's cached standard packing; granjam's own HDF5
-// packing files come with the jamming protocol.
+// granjam export: a packing to another code's or a viewer's format. Input: a granjam packing file
+// (HDF5, recognised by its signature; the dimension is read from it) or a LAMMPS data file
+// (atom_style sphere; the dimension from --dim).
+#include <fstream>
 #include <memory>
 
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "granjam/io/lammps_data.hpp"
+#include "granjam/io/packing_file.hpp"
 #include "granjam/io/visual_formats.hpp"
 #include "granjam/util/errors.hpp"
 
@@ -21,15 +23,32 @@ struct ExportOptions {
   int dim = 3;
 };
 
+bool is_hdf5(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char signature[8] = {};
+  in.read(signature, 8);
+  return in && std::string(signature, 8) == std::string("\x89HDF\r\n\x1a\n", 8);
+}
+
 template <int D>
-void run(const ExportOptions& o) {
-  const io::LammpsData<D> data = io::read_lammps_data<D>(o.input);
+void write_as(const ExportOptions& o, const PeriodicBox<D>& box, const Particles<D>& grains) {
   if (o.format == "lammps-data")
-    io::write_lammps_data<D>(o.output, data.box, data.particles, "granjam export of " + o.input);
+    io::write_lammps_data<D>(o.output, box, grains, "granjam export of " + o.input);
   else if (o.format == "xyz")
-    io::write_extended_xyz<D>(o.output, data.box, data.particles);
+    io::write_extended_xyz<D>(o.output, box, grains);
   else
-    io::write_vtk<D>(o.output, data.box, data.particles);
+    io::write_vtk<D>(o.output, box, grains);
+}
+
+template <int D>
+void run(const ExportOptions& o, bool hdf5) {
+  if (hdf5) {
+    const io::Packing<D> packing = io::read_packing<D>(o.input);
+    write_as<D>(o, packing.box, packing.particles);
+  } else {
+    const io::LammpsData<D> data = io::read_lammps_data<D>(o.input);
+    write_as<D>(o, data.box, data.particles);
+  }
 }
 
 }  // namespace
@@ -37,19 +56,23 @@ void run(const ExportOptions& o) {
 void register_export(CLI::App& app) {
   auto o = std::make_shared<ExportOptions>();
   auto* cmd = app.add_subcommand("export", "Write a packing as a LAMMPS data file, extended XYZ (OVITO) or VTK (ParaView)");
-  cmd->add_option("input", o->input, "packing: a LAMMPS data file (atom_style sphere)")->required();
+  cmd->add_option("input", o->input, "packing: a granjam packing file (HDF5) or a LAMMPS data file")->required();
   cmd->add_option("--format", o->format, "lammps-data, xyz or vtk")->capture_default_str();
   cmd->add_option("-o,--output", o->output, "output file (written atomically)")->required();
-  cmd->add_option("--dim", o->dim, "dimension of the packing, 2 or 3")->capture_default_str();
+  cmd->add_option("--dim", o->dim, "dimension of a LAMMPS data file, 2 or 3 (packing files carry theirs)")
+      ->capture_default_str();
   cmd->callback([o] {
     if (o->format != "lammps-data" && o->format != "xyz" && o->format != "vtk")
       throw InputError("--format", fmt::format("must be lammps-data, xyz or vtk (got '{}')", o->format));
-    if (o->dim == 2)
-      run<2>(*o);
-    else if (o->dim == 3)
-      run<3>(*o);
+    require_writable_output("--output", o->output);
+    const bool hdf5 = is_hdf5(o->input);
+    const int dim = hdf5 ? io::packing_dimension(o->input) : o->dim;
+    if (dim == 2)
+      run<2>(*o, hdf5);
+    else if (dim == 3)
+      run<3>(*o, hdf5);
     else
-      throw InputError("--dim", fmt::format("must be 2 or 3 (got {})", o->dim));
+      throw InputError("--dim", fmt::format("must be 2 or 3 (got {})", dim));
   });
 }
 

@@ -13,6 +13,7 @@
 #include "granjam/dynamics/engine.hpp"
 #include "granjam/dynamics/observables.hpp"
 #include "granjam/dynamics/time_step_advisor.hpp"
+#include "granjam/io/packing_file.hpp"
 #include "granjam/material/validate.hpp"
 #include "granjam/setup/random_gas.hpp"
 #include "granjam/util/errors.hpp"
@@ -37,6 +38,7 @@ struct SimulateOptions {
   std::optional<int> threads;
   bool json = false;
   bool quiet = false;
+  std::optional<std::string> output;
 };
 
 template <int D>
@@ -102,6 +104,24 @@ void run(const SimulateOptions& o) {
   const KineticEnergy kinetic = kinetic_energy(engine.particles());
   const ElasticEnergy elastic = elastic_energy(engine);
   const double throughput = static_cast<double>(n) * o.steps / wall_seconds;
+  if (o.output) {
+    io::Packing<D> packing{engine.box(), engine.particles(), io::contacts_from_engine(engine), {}};
+    packing.metadata.numbers = {{"mu", o.mu},
+                                {"shear_modulus", material.shear_modulus()},
+                                {"youngs_modulus", material.youngs_modulus},
+                                {"poisson_ratio", material.poisson_ratio},
+                                {"density", material.density},
+                                {"restitution", o.restitution},
+                                {"phi_init", o.phi_init},
+                                {"phi", phi},
+                                {"pressure", sigma.pressure()},
+                                {"time_step", dt},
+                                {"simulated_time", engine.time()}};
+    packing.metadata.integers = {{"seed", static_cast<std::int64_t>(o.seed)},
+                                 {"steps", static_cast<std::int64_t>(o.steps)}};
+    packing.metadata.strings = {{"granjam_version", GRANJAM_VERSION}, {"source", "granjam simulate"}};
+    io::write_packing<D>(*o.output, packing);
+  }
   const double contacts_per_grain = 2.0 * contacts / static_cast<double>(n);
 
   if (o.json) {
@@ -166,8 +186,10 @@ void register_simulate(CLI::App& app) {
   add_threads_option(*cmd, o->threads);
   cmd->add_flag("--json", o->json, "print one JSON object");
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
+  cmd->add_option("-o,--output", o->output, "write the final state as a granjam packing file (HDF5, docs/file-format.md)");
   cmd->callback([o] {
     apply_threads(o->threads);
+    if (o->output) require_writable_output("--output", *o->output);
     if (o->dim == 2)
       run<2>(*o);
     else if (o->dim == 3)

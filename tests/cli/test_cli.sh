@@ -54,6 +54,8 @@ expect_error 2 "--threads" bench --threads 1,0
 expect_error 2 "--dim" bench --dim 4
 expect_error 2 "--n" bench --n 1
 expect_error 2 "/nonexistent/file.data" bench --dim 3 --packing /nonexistent/file.data
+expect_error 2 "--output" simulate --n 200 --steps 10 --quiet -o /nonexistent/dir/pack.h5
+expect_error 2 "--output" export /nonexistent.data -o /nonexistent/dir/x.xyz
 # A blow-up names the step and the time step to change.
 expect_error 3 "--time-step" simulate --n 300 --time-step 2e-6 --speed 1 --quiet
 expect_error 3 "step" simulate --n 300 --time-step 2e-6 --speed 1 --quiet
@@ -100,6 +102,13 @@ else
   fail "export: $(cat "$err")"
 fi
 expect_error 2 "--format" export "$packing" --format pdf -o "$cache/x"
+# simulate -o writes a packing file that export reads (its dimension from the file).
+if "$granjam" simulate --dim 2 --n 300 --steps 200 --phi-init 0.4 --phi-final 0.45 --quiet -o "$cache/s.h5" >/dev/null 2>"$err" &&
+  "$granjam" export "$cache/s.h5" --format lammps-data -o "$cache/s.data" 2>>"$err" && grep -q "^300 atoms" "$cache/s.data"; then
+  passed=$((passed + 1))
+else
+  fail "simulate -o / export of a packing file: $(cat "$err")"
+fi
 rm -rf "$cache"
 
 # The same seed gives the same bits; another thread count too.
