@@ -18,6 +18,8 @@
 // case-sensitive match on "Suite.Test") selects all of them.
 #include <gtest/gtest.h>
 
+#include "support/temp_dir.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -47,36 +49,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// A fresh directory under the system temporary directory, removed with its content at the end.
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const std::string name = info != nullptr ? fmt::format("{}_{}", info->test_suite_name(), info->name()) : "t";
-    path_ = fs::temp_directory_path() /
-            fmt::format("granjam_lammps_{}_{}_{}", static_cast<long>(::getpid()), counter.fetch_add(1), name);
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  const fs::path& path() const { return path_; }
-  std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-  }
-
- private:
-  fs::path path_;
-};
+using testing_support::TempDir;
 
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);

@@ -16,6 +16,8 @@
 // Suites are named packing_* so that `ctest -R packing` selects all of them.
 #include <gtest/gtest.h>
 
+#include "support/temp_dir.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -52,37 +54,7 @@ namespace fs = std::filesystem;
 
 constexpr double kRadius = 50e-6;
 
-/// A fresh directory under the system temporary directory, removed with its content at the end.
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const std::string name = info != nullptr ? fmt::format("{}_{}", info->test_suite_name(), info->name()) : "t";
-    std::string clean;
-    for (char ch : name) clean += (std::isalnum(static_cast<unsigned char>(ch)) != 0) ? ch : '_';
-    path_ = fs::temp_directory_path() /
-            fmt::format("granjam_packing_{}_{}_{}", static_cast<long>(::getpid()), counter.fetch_add(1), clean);
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::vector<std::string> entries() const {
-    std::vector<std::string> names;
-    for (const auto& e : fs::directory_iterator(path_)) names.push_back(e.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-  }
-
- private:
-  fs::path path_;
-};
+using testing_support::TempDir;
 
 template <typename T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
