@@ -34,6 +34,8 @@ template <int D>
 void write_as(const ExportOptions& o, const PeriodicBox<D>& box, const Particles<D>& grains) {
   if (o.format == "lammps-data")
     io::write_lammps_data<D>(o.output, box, grains, "granjam export of " + o.input);
+  else if (o.format == "lammps-dump")
+    io::write_lammps_dump<D>(o.output, box, grains, 0);
   else if (o.format == "xyz")
     io::write_extended_xyz<D>(o.output, box, grains);
   else
@@ -55,15 +57,16 @@ void run(const ExportOptions& o, bool hdf5) {
 
 void register_export(CLI::App& app) {
   auto o = std::make_shared<ExportOptions>();
-  auto* cmd = app.add_subcommand("export", "Write a packing as a LAMMPS data file, extended XYZ (OVITO) or VTK (ParaView)");
+  auto* cmd = app.add_subcommand(
+      "export", "Write a packing as a LAMMPS data file or dump, extended XYZ (OVITO) or VTK (ParaView)");
   cmd->add_option("input", o->input, "packing: a granjam packing file (HDF5) or a LAMMPS data file")->required();
-  cmd->add_option("--format", o->format, "lammps-data, xyz or vtk")->capture_default_str();
+  cmd->add_option("--format", o->format, "lammps-data, lammps-dump, xyz or vtk")->capture_default_str();
   cmd->add_option("-o,--output", o->output, "output file (written atomically)")->required();
   cmd->add_option("--dim", o->dim, "dimension of a LAMMPS data file, 2 or 3 (packing files carry theirs)")
       ->capture_default_str();
   cmd->callback([o] {
-    if (o->format != "lammps-data" && o->format != "xyz" && o->format != "vtk")
-      throw InputError("--format", fmt::format("must be lammps-data, xyz or vtk (got '{}')", o->format));
+    if (o->format != "lammps-data" && o->format != "lammps-dump" && o->format != "xyz" && o->format != "vtk")
+      throw InputError("--format", fmt::format("must be lammps-data, lammps-dump, xyz or vtk (got '{}')", o->format));
     require_writable_output("--output", o->output);
     const bool hdf5 = is_hdf5(o->input);
     const int dim = hdf5 ? io::packing_dimension(o->input) : o->dim;

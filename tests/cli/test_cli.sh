@@ -104,7 +104,9 @@ fi
 expect_error 2 "--format" export "$packing" --format pdf -o "$cache/x"
 # simulate -o writes a packing file that export reads (its dimension from the file).
 if "$granjam" simulate --dim 2 --n 300 --steps 200 --phi-init 0.4 --phi-final 0.45 --quiet -o "$cache/s.h5" >/dev/null 2>"$err" &&
-  "$granjam" export "$cache/s.h5" --format lammps-data -o "$cache/s.data" 2>>"$err" && grep -q "^300 atoms" "$cache/s.data"; then
+  "$granjam" export "$cache/s.h5" --format lammps-data -o "$cache/s.data" 2>>"$err" && grep -q "^300 atoms" "$cache/s.data" &&
+  "$granjam" export "$cache/s.h5" --format lammps-dump -o "$cache/s.dump" 2>>"$err" &&
+  [ "$(sed -n 4p "$cache/s.dump")" = 300 ]; then
   passed=$((passed + 1))
 else
   fail "simulate -o / export of a packing file: $(cat "$err")"

@@ -72,5 +72,49 @@ TEST(VisualFormats, VtkPolydataHoldsPointsAndPointData) {
   std::remove(path.c_str());
 }
 
+TEST(VisualFormats, LammpsDumpHoldsEveryGrainInIdOrder) {
+  GasState<2> gas = random_gas<2>(40, 50e-6, 2500.0, 0.2, 5);
+  for (std::size_t i = 0; i < gas.particles.size(); ++i) gas.particles.angular_velocity[i] = 10.0 * i;
+  // a reordered state: the dump must still list atoms by id
+  std::vector<std::uint32_t> reversed(gas.particles.size());
+  for (std::size_t k = 0; k < reversed.size(); ++k) reversed[k] = static_cast<std::uint32_t>(reversed.size() - 1 - k);
+  gas.particles.permute(reversed);
+  const std::string path = temp_path("export.dump");
+  io::write_lammps_dump<2>(path, gas.box, gas.particles, 7);
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "ITEM: TIMESTEP");
+  long long step = 0, n = 0;
+  in >> step;
+  EXPECT_EQ(step, 7);
+  std::getline(in, line);
+  std::getline(in, line);
+  EXPECT_EQ(line, "ITEM: NUMBER OF ATOMS");
+  in >> n;
+  EXPECT_EQ(n, 40);
+  std::getline(in, line);
+  std::getline(in, line);
+  EXPECT_EQ(line, "ITEM: BOX BOUNDS pp pp ff");
+  double lo, hi;
+  in >> lo >> hi;
+  EXPECT_EQ(hi, gas.box.lengths()[0]);
+  in >> lo >> hi >> lo >> hi;
+  std::getline(in, line);
+  std::getline(in, line);
+  EXPECT_EQ(line, "ITEM: ATOMS id type x y z radius vx vy vz omegax omegay omegaz");
+  for (long long k = 0; k < n; ++k) {
+    long long id, type;
+    double x, y, z, r, vx, vy, vz, wx, wy, wz;
+    ASSERT_TRUE(in >> id >> type >> x >> y >> z >> r >> vx >> vy >> vz >> wx >> wy >> wz);
+    EXPECT_EQ(id, k + 1);
+    const std::size_t i = gas.particles.size() - 1 - static_cast<std::size_t>(k);  // where id k sits now
+    EXPECT_EQ(x, gas.particles.position[i][0]);
+    EXPECT_EQ(z, 0.0);
+    EXPECT_EQ(wz, gas.particles.angular_velocity[i]);
+  }
+  std::remove(path.c_str());
+}
+
 }  // namespace
 }  // namespace granjam

@@ -1,5 +1,9 @@
 #include "granjam/io/visual_formats.hpp"
 
+#include <algorithm>
+#include <array>
+#include <vector>
+
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
@@ -60,6 +64,38 @@ void write_vtk(const std::string& path, const PeriodicBox<D>& box, const Particl
   });
 }
 
+template <int D>
+void write_lammps_dump(const std::string& path, const PeriodicBox<D>& box, const Particles<D>& p, long long timestep) {
+  write_file_atomically(path, [&](std::ostream& os) {
+    const std::size_t n = p.size();
+    const double z_half = p.max_radius();
+    fmt::print(os, "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n", timestep, n);
+    fmt::print(os, "ITEM: BOX BOUNDS pp pp {}\n0 {:.17g}\n0 {:.17g}\n", D == 3 ? "pp" : "ff", box.lengths()[0],
+               box.lengths()[1]);
+    if constexpr (D == 3)
+      fmt::print(os, "0 {:.17g}\n", box.lengths()[2]);
+    else
+      fmt::print(os, "{:.17g} {:.17g}\n", -z_half, z_half);
+    fmt::print(os, "ITEM: ATOMS id type x y z radius vx vy vz omegax omegay omegaz\n");
+    std::vector<std::size_t> by_id(n);
+    for (std::size_t i = 0; i < n; ++i) by_id[i] = i;
+    std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+    for (std::size_t i : by_id) {
+      const auto x = xyz<D>(p.position[i]);
+      const auto v = xyz<D>(p.velocity[i]);
+      std::array<double, 3> w{};
+      if constexpr (D == 3)
+        w = {p.angular_velocity[i][0], p.angular_velocity[i][1], p.angular_velocity[i][2]};
+      else
+        w = {0.0, 0.0, p.angular_velocity[i]};
+      fmt::print(os, "{} 1 {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n",
+                 p.id[i] + 1, x[0], x[1], x[2], p.radius[i], v[0], v[1], v[2], w[0], w[1], w[2]);
+    }
+  });
+}
+
+template void write_lammps_dump<2>(const std::string&, const PeriodicBox<2>&, const Particles<2>&, long long);
+template void write_lammps_dump<3>(const std::string&, const PeriodicBox<3>&, const Particles<3>&, long long);
 template void write_extended_xyz<2>(const std::string&, const PeriodicBox<2>&, const Particles<2>&);
 template void write_extended_xyz<3>(const std::string&, const PeriodicBox<3>&, const Particles<3>&);
 template void write_vtk<2>(const std::string&, const PeriodicBox<2>&, const Particles<2>&);

@@ -1,5 +1,6 @@
-// Exports for visualisation: extended XYZ (OVITO) and legacy VTK polydata (ParaView), both with
-// per-grain radius, velocity and id, written atomically. Positions are granjam's (box origin at 0;
+// Exports for visualisation and post-processing: extended XYZ (OVITO), legacy VTK polydata
+// (ParaView) and a LAMMPS `dump custom` snapshot (OVITO, LAMMPS read_dump, LIGGGHTS tools), all
+// with per-grain id, radius and velocity, written atomically. Positions are granjam's (box origin at 0;
 // 2D grains get z = 0).
 #pragma once
 
@@ -19,5 +20,11 @@ void write_extended_xyz(const std::string& path, const PeriodicBox<D>& box, cons
 /// `radius`, `id` and `velocity` (ParaView: Glyph filter, scale by radius).
 template <int D>
 void write_vtk(const std::string& path, const PeriodicBox<D>& box, const Particles<D>& p);
+
+/// LAMMPS text dump, one snapshot: `ITEM: TIMESTEP`, `ITEM: NUMBER OF ATOMS`, `ITEM: BOX BOUNDS pp pp pp`
+/// (2D: pp pp ff with z in +-(largest radius)), `ITEM: ATOMS id type x y z radius vx vy vz omegax omegay
+/// omegaz`, in id order with LAMMPS id = granjam id + 1.
+template <int D>
+void write_lammps_dump(const std::string& path, const PeriodicBox<D>& box, const Particles<D>& p, long long timestep);
 
 }  // namespace granjam::io
