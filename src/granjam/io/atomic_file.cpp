@@ -79,6 +79,10 @@ class TemporaryFile {
   TemporaryFile(int fd, std::string name) : fd_(fd), name_(std::move(name)) {}
   TemporaryFile(const TemporaryFile&) = delete;
   TemporaryFile& operator=(const TemporaryFile&) = delete;
+  TemporaryFile(TemporaryFile&& o) noexcept : fd_(o.fd_), name_(std::move(o.name_)), committed_(o.committed_) {
+    o.fd_ = -1;
+    o.committed_ = true;  // the moved-from object owns nothing
+  }
   ~TemporaryFile() {
     if (fd_ >= 0) ::close(fd_);
     if (!committed_) ::unlink(name_.c_str());
@@ -93,6 +97,8 @@ class TemporaryFile {
     return ::close(fd) == 0 ? 0 : errno;
   }
   void commit() { committed_ = true; }
+  /// Takes over another descriptor of the same file (after close()).
+  void adopt(int fd) { fd_ = fd; }
 
  private:
   int fd_;
@@ -120,11 +126,12 @@ std::atomic<unsigned long long> temp_counter{0};
 
 }  // namespace
 
-void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+namespace {
+
+/// The temporary file of `path`, created exclusively (a name taken by a stale temporary is skipped).
+TemporaryFile create_temporary(const std::string& path) {
   if (path.empty()) throw std::runtime_error("cannot write '': empty file name");
   if (path.back() == '/') fail(path, "not a file name", EISDIR);
-
-  // Create the temporary file exclusively; a name taken by a stale temporary is skipped.
   int fd = -1;
   std::string temp;
   for (int attempt = 0; attempt < 100; ++attempt) {
@@ -133,24 +140,48 @@ void write_file_atomically(const std::string& path, const std::function<void(std
     if (fd >= 0 || errno != EEXIST) break;
   }
   if (fd < 0) fail(path, fmt::format("cannot create temporary file '{}'", temp), errno);
-  TemporaryFile file(fd, temp);
+  return TemporaryFile(fd, temp);
+}
 
+/// fsync, close, rename onto `path`, then make the rename durable.
+void commit_temporary(TemporaryFile& file, const std::string& path) {
+  while (::fsync(file.fd()) != 0) {
+    if (errno != EINTR) fail(path, fmt::format("fsync of '{}'", file.name()), errno);
+  }
+  if (const int err = file.close(); err != 0) fail(path, fmt::format("closing '{}'", file.name()), err);
+  if (std::rename(file.name().c_str(), path.c_str()) != 0)
+    fail(path, fmt::format("renaming '{}' onto it", file.name()), errno);
+  file.commit();
+  sync_directory(path);
+}
+
+}  // namespace
+
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+  TemporaryFile file = create_temporary(path);
   {
     FdStreamBuf buffer(file.fd());
     std::ostream out(&buffer);
     writer(out);  // an exception leaves through here; ~TemporaryFile removes the file
     out.flush();
-    if (buffer.error() != 0) fail(path, fmt::format("writing '{}'", temp), buffer.error());
-    if (!out) fail(path, fmt::format("writing '{}'", temp), EIO);
+    if (buffer.error() != 0) fail(path, fmt::format("writing '{}'", file.name()), buffer.error());
+    if (!out) fail(path, fmt::format("writing '{}'", file.name()), EIO);
   }
-  while (::fsync(file.fd()) != 0) {
-    if (errno != EINTR) fail(path, fmt::format("fsync of '{}'", temp), errno);
+  commit_temporary(file, path);
+}
+
+void write_named_file_atomically(const std::string& path, const std::function<void(const std::string&)>& create) {
+  TemporaryFile file = create_temporary(path);
+  create(file.name());  // the library opens the (empty) temporary by name and fills it
+  // Reopen for the fsync: the library wrote through its own descriptor.
+  const int fd = ::open(file.name().c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) fail(path, fmt::format("reopening '{}'", file.name()), errno);
+  if (const int err = file.close(); err != 0) {
+    ::close(fd);
+    fail(path, fmt::format("closing '{}'", file.name()), err);
   }
-  if (const int err = file.close(); err != 0) fail(path, fmt::format("closing '{}'", temp), err);
-  if (std::rename(temp.c_str(), path.c_str()) != 0)
-    fail(path, fmt::format("renaming '{}' onto it", temp), errno);
-  file.commit();
-  sync_directory(path);
+  file.adopt(fd);
+  commit_temporary(file, path);
 }
 
 }  // namespace granjam::io

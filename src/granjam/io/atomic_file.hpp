@@ -26,4 +26,9 @@ namespace granjam::io {
 /// the file it replaces; a symbolic link at `path` is replaced by the file, not followed.
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& writer);
 
+/// The same guarantee for libraries that create their file by name (HDF5): `create` receives the
+/// path of an empty temporary file in the same directory and writes the complete file there; it is
+/// then fsynced and renamed onto `path`. If `create` throws, the temporary is removed.
+void write_named_file_atomically(const std::string& path, const std::function<void(const std::string&)>& create);
+
 }  // namespace granjam::io

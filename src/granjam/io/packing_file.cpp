@@ -1,7 +1,7 @@
 #include "granjam/io/packing_file.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
+#include "granjam/io/atomic_file.hpp"
+
 
 #include <hdf5.h>
 
@@ -214,13 +214,6 @@ void write_content(hid_t file, const Packing<D>& p) {
                   tangential.data());
     write_dataset(grp.get(), "sliding", {mm}, H5T_STD_U8LE, H5T_NATIVE_UINT8, c.sliding.data());
   }
-}
-
-std::string directory_of(const std::string& path) {
-  const auto slash = path.rfind('/');
-  if (slash == std::string::npos) return ".";
-  if (slash == 0) return "/";
-  return path.substr(0, slash);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -483,57 +476,24 @@ PackingContacts<D> contacts_from_engine(const Engine<D>& e) {
 template <int D>
 void write_packing(const std::string& path, const Packing<D>& p) {
   silence_hdf5();
-  static std::atomic<unsigned long> counter{0};
-  const std::string temp = fmt::format("{}.tmp.{}.{}", path, static_cast<long>(::getpid()), counter.fetch_add(1));
   auto fail = [&](const std::string& what) -> void {
     throw std::runtime_error(fmt::format("cannot write '{}': {}", path, what));
   };
-
   try {
     check_consistent(p);
   } catch (const WriteError& err) {
     fail(err.what());
   }
-
-  // Create the temporary name exclusively with POSIX open (exact errno, no collision with a
-  // concurrent writer or a stale temporary), then let HDF5 truncate and fill it.
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) fail(fmt::format("cannot create temporary file '{}': {}", temp, std::strerror(errno)));
-  ::close(fd);
-
   try {
-    {
+    write_named_file_atomically(path, [&](const std::string& temp) {
       Handle file(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
       if (!file.valid()) throw WriteError(fmt::format("cannot create HDF5 file '{}'", temp));
       write_content(file.get(), p);
       if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0 || !file.close())
         throw WriteError(fmt::format("cannot close HDF5 file '{}' (disk full?)", temp));
-    }
-    const int sync_fd = ::open(temp.c_str(), O_RDONLY | O_CLOEXEC);
-    if (sync_fd < 0) throw WriteError(fmt::format("cannot reopen '{}': {}", temp, std::strerror(errno)));
-    while (::fsync(sync_fd) != 0) {
-      if (errno != EINTR) {
-        const int err = errno;
-        ::close(sync_fd);
-        throw WriteError(fmt::format("fsync of '{}': {}", temp, std::strerror(err)));
-      }
-    }
-    ::close(sync_fd);
-    if (std::rename(temp.c_str(), path.c_str()) != 0)
-      throw WriteError(fmt::format("cannot rename '{}': {}", temp, std::strerror(errno)));
+    });
   } catch (const WriteError& err) {
-    (void)std::remove(temp.c_str());
     fail(err.what());
-  } catch (...) {
-    (void)std::remove(temp.c_str());
-    throw;
-  }
-
-  // Best effort: make the rename itself durable.
-  const int dfd = ::open(directory_of(path).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    (void)::fsync(dfd);
-    ::close(dfd);
   }
 }
 
