@@ -30,3 +30,4 @@ add_test(NAME packing_h5py
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_h5py_check.sh
                  $<TARGET_FILE:test_packing_file> ${CMAKE_CURRENT_SOURCE_DIR}/python/test_h5py_reads.py)
 set_tests_properties(packing_h5py PROPERTIES LABELS unit SKIP_RETURN_CODE 77 ENVIRONMENT OMP_NUM_THREADS=1)
+granjam_test(test_time_step_advisor unit unit/test_time_step_advisor.cpp)

@@ -86,6 +86,7 @@ io::LammpsData<D> standard_packing(const BenchOptions& o, std::string& source) {
       });
   io::write_lammps_data<D>(file.string(), packed.box, packed.particles,
                            fmt::format("granjam standard {}D benchmark packing, N = {}, phi = {}", D, o.n, c.phi_target));
+  // Read back what was cached, so that the first run times exactly what later runs will read.
   return io::read_lammps_data<D>(file.string());
 }
 

@@ -90,9 +90,7 @@ void run(const SimulateOptions& o) {
   }
   const double wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  double grain_volume_sum = 0.0;
-  for (double r : engine.particles().radius) grain_volume_sum += grain_volume<D>(r);
-  const double phi = grain_volume_sum / engine.box().volume();
+  const double phi = volume_fraction(engine.particles(), engine.box());
   const std::size_t contacts = touching_pairs(engine);
   std::size_t sliding = 0;
   double max_overlap = 0.0;

@@ -10,11 +10,11 @@
 #include "granjam/material/validate.hpp"
 #include "granjam/neighbor/spatial_order.hpp"
 #include "granjam/util/errors.hpp"
+#include "granjam/util/memory.hpp"
+#include "granjam/util/parallel.hpp"
 
 namespace granjam {
 
-// Loops shorter than this run on one thread: below it, starting a team costs more than it saves.
-constexpr std::size_t kParallelThreshold = 256;
 // Systems at least this large are reordered spatially at every neighbour-list build.
 constexpr std::size_t kSpatialSortThreshold = 1024;
 
@@ -69,8 +69,18 @@ void Engine<D>::set_time_step(double dt) {
 template <int D>
 void Engine<D>::refresh() {
   for (auto& x : particles_.position) x = box_.wrap(x);
-  if (neighbors_.needs_rebuild(particles_.position, box_)) rebuild_neighbors();
+  if (list_needs_rebuild()) rebuild_neighbors();
   compute_forces(0.0, 0.0);
+}
+
+template <int D>
+bool Engine<D>::list_needs_rebuild() const {
+  try {
+    return neighbors_.needs_rebuild(particles_.position, box_);
+  } catch (const BlowUpError& e) {  // the list does not know the step
+    throw BlowUpError(fmt::format("blow-up at step {}: {}; reduce --time-step (now {:.3g} s)", step_, e.what(),
+                                  settings_.time_step));
+  }
 }
 
 template <int D>
@@ -130,16 +140,15 @@ void Engine<D>::rebuild_neighbors() {
 
 template <int D>
 void Engine<D>::compute_forces(double history_dt, double half_kick) {
-  // Local restrict-qualified views: the slot stores below must not force reloads of the inputs.
-  const Vec<D>* __restrict x = particles_.position.data();
-  const Vec<D>* __restrict v = particles_.velocity.data();
-  const Angular<D>* __restrict w = particles_.angular_velocity.data();
-  const double* __restrict radius = particles_.radius.data();
-  const double* __restrict mass = particles_.mass.data();
-  const int* __restrict first = neighbors_.first_data();
-  const int* __restrict second = neighbors_.second_data();
-  ContactSlot<D>* __restrict slots = slots_.data();
-  TangentialHistory<D>* __restrict histories = histories_.data();
+  const Vec<D>* x = particles_.position.data();
+  const Vec<D>* v = particles_.velocity.data();
+  const Angular<D>* w = particles_.angular_velocity.data();
+  const double* radius = particles_.radius.data();
+  const double* mass = particles_.mass.data();
+  const int* first = neighbors_.first_data();
+  const int* second = neighbors_.second_data();
+  ContactSlot<D>* slots = slots_.data();
+  TangentialHistory<D>* histories = histories_.data();
   const PeriodicBox<D> box = box_;
   const ContactLawParams law = pair_law_;
   const double dt = history_dt;
@@ -175,14 +184,15 @@ void Engine<D>::compute_forces(double history_dt, double half_kick) {
     slot.sliding = f.sliding;
   }
   if (runaway) {
+    // Name the grains by their stable ids (the engine reorders grains internally).
     for (std::size_t s = 0; s < m; ++s) {
-      const int i = neighbors_.first(s), j = neighbors_.second(s);
-      const double ratio = slots_[s].overlap / std::fmin(radius[i], radius[j]);
-      if (!(ratio < overlap_limit) || std::isnan(dot(x[i], x[j])))
+      const int i = first[s], j = second[s];
+      const double ratio = slots[s].overlap / std::fmin(radius[i], radius[j]);
+      if (!(ratio < overlap_limit))
         throw BlowUpError(fmt::format(
             "blow-up at step {}: grains {} and {} overlap by {:.3g} of the smaller radius (limit {}); "
             "reduce --time-step (now {:.3g} s) or the loading rate",
-            step_, i, j, ratio, overlap_limit, settings_.time_step));
+            step_, particles_.id[i], particles_.id[j], ratio, overlap_limit, settings_.time_step));
     }
     throw BlowUpError(fmt::format("blow-up at step {}: a grain position became NaN; reduce --time-step (now {:.3g} s)",
                                   step_, settings_.time_step));
@@ -273,7 +283,7 @@ void Engine<D>::step() {
   kick_and_drift(dt);  // first half kick, then the drift
   ++step_;
   time_ += dt;
-  if (neighbors_.needs_rebuild(particles_.position, box_)) rebuild_neighbors();
+  if (list_needs_rebuild()) rebuild_neighbors();
   compute_forces(dt, 0.5 * dt);  // forces, then the second half kick
 }
 
@@ -284,7 +294,7 @@ void Engine<D>::run(std::uint64_t steps) {
 
 template <int D>
 std::size_t Engine<D>::memory_bytes() const {
-  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  const auto bytes = [](const auto& v) { return capacity_bytes(v); };
   const Particles<D>& p = particles_;
   return bytes(p.position) + bytes(p.velocity) + bytes(p.angular_velocity) + bytes(p.force) + bytes(p.torque) +
          bytes(p.radius) + bytes(p.mass) + bytes(p.inverse_mass) + bytes(p.inverse_inertia) + bytes(p.id) +

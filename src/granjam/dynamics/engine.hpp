@@ -98,6 +98,8 @@ class Engine {
 
  private:
   void rebuild_neighbors();
+  /// VerletList::needs_rebuild, with the step named in a blow-up.
+  bool list_needs_rebuild() const;
   /// Forces, torques and slots at the current state. The tangential springs advance by
   /// v_s * history_dt: the time step inside step(), 0 for an evaluation where no time passed
   /// (construction, refresh()), so that re-evaluating a state never adds slip. A non-zero

@@ -83,6 +83,13 @@ Stress<D> stress(const Engine<D>& e) {
 }
 
 template <int D>
+double volume_fraction(const Particles<D>& p, const PeriodicBox<D>& box) {
+  double grains = 0.0;
+  for (double r : p.radius) grains += grain_volume<D>(r);
+  return grains / box.volume();
+}
+
+template <int D>
 std::size_t touching_pairs(const Engine<D>& e) {
   std::size_t n = 0;
   for (const auto& slot : e.slots()) n += slot.overlap > 0.0 ? 1 : 0;
@@ -98,7 +105,8 @@ std::size_t touching_pairs(const Engine<D>& e) {
   template Angular<D> angular_momentum<D>(const Particles<D>&);      \
   template struct Stress<D>;                                         \
   template Stress<D> stress<D>(const Engine<D>&);                    \
-  template std::size_t touching_pairs<D>(const Engine<D>&);
+  template std::size_t touching_pairs<D>(const Engine<D>&);         \
+  template double volume_fraction<D>(const Particles<D>&, const PeriodicBox<D>&);
 GRANJAM_INSTANTIATE(2)
 GRANJAM_INSTANTIATE(3)
 #undef GRANJAM_INSTANTIATE

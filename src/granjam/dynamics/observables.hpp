@@ -51,6 +51,10 @@ struct Stress {
 template <int D>
 Stress<D> stress(const Engine<D>& e);
 
+/// Volume fraction: grain volumes (4/3 pi R^3; disk areas pi R^2 in 2D) over the box volume (area).
+template <int D>
+double volume_fraction(const Particles<D>& p, const PeriodicBox<D>& box);
+
 /// Number of touching grain pairs (overlap > 0) and touching grain–wall pairs.
 template <int D>
 std::size_t touching_pairs(const Engine<D>& e);

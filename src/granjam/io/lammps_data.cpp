@@ -467,10 +467,7 @@ void write_lammps_data(const std::string& path, const PeriodicBox<D>& box, const
       fmt::format_to(out, "\nAtoms # sphere\n\n");
       // Atoms in the order of the grains' stable ids (the engine may have reordered them), with
       // LAMMPS id = granjam id + 1, so that reading the file restores the original order.
-      std::vector<std::size_t> by_id(n);
-      for (std::size_t i = 0; i < n; ++i) by_id[i] = i;
-      if (p.id.size() == n)
-        std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+      const std::vector<std::size_t> by_id = p.id_order();
       auto atom_id = [&](std::size_t i) -> unsigned long long { return p.id.size() == n ? p.id[i] + 1ull : i + 1ull; };
       for (std::size_t i : by_id) {
         const auto& x = p.position[i];

@@ -11,7 +11,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <numeric>
 #include <stdexcept>
 #include <sys/stat.h>
 #include <utility>
@@ -138,9 +137,7 @@ void write_content(hid_t file, const Packing<D>& p) {
   const auto nn = static_cast<hsize_t>(n);
 
   // Grains in increasing id order.
-  std::vector<std::uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return g.id[a] < g.id[b]; });
+  const std::vector<std::size_t> order = g.id_order();
   for (std::size_t k = 1; k < n; ++k)
     if (g.id[order[k]] == g.id[order[k - 1]]) throw WriteError(fmt::format("grain id {} appears twice", g.id[order[k]]));
 
@@ -428,9 +425,7 @@ PackingContacts<D> contacts_from_engine(const Engine<D>& e) {
   const std::size_t n = p.size();
 
   // Row of each engine grain in the file: the rank of its id (the id itself for ids 0..N-1).
-  std::vector<std::uint32_t> by_id(n);
-  std::iota(by_id.begin(), by_id.end(), 0u);
-  std::sort(by_id.begin(), by_id.end(), [&](std::uint32_t a, std::uint32_t b) { return p.id[a] < p.id[b]; });
+  const std::vector<std::size_t> by_id = p.id_order();
   std::vector<std::uint32_t> row(n);
   for (std::size_t k = 0; k < n; ++k) row[by_id[k]] = static_cast<std::uint32_t>(k);
 
@@ -551,7 +546,7 @@ Packing<D> read_packing(const std::string& path) {
       in.fail(fmt::format("/particles/mass: grain {} has mass {}", k, mass[k]));
     if (k > 0 && id[k] <= id[k - 1]) in.fail(fmt::format("/particles/id: ids not strictly increasing at row {}", k));
     g.inverse_mass[k] = 1.0 / mass[k];
-    g.inverse_inertia[k] = 1.0 / (0.4 * mass[k] * radius[k] * radius[k]);
+    g.inverse_inertia[k] = 1.0 / sphere_moment_of_inertia(mass[k], radius[k]);
   }
 
   const hsize_t m = in.length("/contacts/normal_force");

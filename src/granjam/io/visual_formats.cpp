@@ -77,10 +77,7 @@ void write_lammps_dump(const std::string& path, const PeriodicBox<D>& box, const
     else
       fmt::print(os, "{:.17g} {:.17g}\n", -z_half, z_half);
     fmt::print(os, "ITEM: ATOMS id type x y z radius vx vy vz omegax omegay omegaz\n");
-    std::vector<std::size_t> by_id(n);
-    for (std::size_t i = 0; i < n; ++i) by_id[i] = i;
-    std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
-    for (std::size_t i : by_id) {
+    for (std::size_t i : p.id_order()) {
       const auto x = xyz<D>(p.position[i]);
       const auto v = xyz<D>(p.velocity[i]);
       std::array<double, 3> w{};

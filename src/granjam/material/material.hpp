@@ -45,6 +45,13 @@ inline EffectiveModuli effective_moduli_with_rigid_wall(const Material& a) {
 /// 1/R* = 1/R_i + 1/R_j, and the same for the effective mass.
 inline double effective_harmonic(double a, double b) { return a * b / (a + b); }
 
+/// Volume (area in 2D: the disk's cross-section) of a grain as counted in the volume fraction.
+template <int D>
+double grain_volume(double r) {
+  if constexpr (D == 3) return 4.0 / 3.0 * M_PI * r * r * r;
+  return M_PI * r * r;
+}
+
 inline double sphere_mass(double radius, double density) { return 4.0 / 3.0 * M_PI * radius * radius * radius * density; }
 /// Moment of inertia of a solid sphere, 2/5 m R^2 (also used in 2D: disks are spheres in a plane).
 inline double sphere_moment_of_inertia(double mass, double radius) { return 0.4 * mass * radius * radius; }

@@ -6,6 +6,8 @@
 #include <fmt/format.h>
 
 #include "granjam/util/errors.hpp"
+#include "granjam/util/memory.hpp"
+#include "granjam/util/parallel.hpp"
 
 namespace granjam {
 
@@ -107,7 +109,7 @@ void VerletList<D>::build(const std::vector<Vec<D>>& position, const std::vector
   const CandidateFinder<D> finder(position, box, cutoff_);
   // Two passes straight into compressed rows (no per-grain scratch): count, then fill and sort.
   row_offset_.assign(n + 1, 0);
-#pragma omp parallel for schedule(static) if (n > 256)
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t count = 0;
     finder.for_each(i, [&](int) { ++count; });
@@ -116,7 +118,7 @@ void VerletList<D>::build(const std::vector<Vec<D>>& position, const std::vector
   for (std::size_t i = 0; i < n; ++i) row_offset_[i + 1] += row_offset_[i];
   pair_i_.resize(row_offset_[n]);
   pair_j_.resize(row_offset_[n]);
-#pragma omp parallel for schedule(static) if (n > 256)
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t s = row_offset_[i];
     finder.for_each(i, [&](int j) {
@@ -163,14 +165,14 @@ bool VerletList<D>::needs_rebuild(const std::vector<Vec<D>>& position, const Per
   double max_disp2 = 0.0;
   bool finite = true;
   const std::size_t n = position.size();
-#pragma omp parallel for schedule(static) reduction(max : max_disp2) reduction(&& : finite) if (n > 256)
+#pragma omp parallel for schedule(static) reduction(max : max_disp2) reduction(&& : finite) if (n > kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec<D> d = box.minimum_image(position[i] - hadamard(reference_reduced_[i], box.lengths()));
     const double d2 = dot(d, d);
     finite = finite && std::isfinite(d2);
     max_disp2 = d2 > max_disp2 ? d2 : max_disp2;
   }
-  if (!finite) throw BlowUpError("a grain position became non-finite (NaN or inf); reduce the time step");
+  if (!finite) throw BlowUpError("a grain position became non-finite (NaN or inf)");
   return stretch * cutoff_ - 2.0 * std::sqrt(max_disp2) < contact_range_;
 }
 
@@ -184,11 +186,6 @@ std::vector<std::pair<int, int>> all_pairs_within(const std::vector<Vec<D>>& pos
       if (dot(dx, dx) < cutoff * cutoff) pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
     }
   return pairs;
-}
-
-template <typename T>
-std::size_t capacity_bytes(const std::vector<T>& v) {
-  return v.capacity() * sizeof(T);
 }
 
 template <int D>

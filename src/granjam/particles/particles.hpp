@@ -1,6 +1,7 @@
 // Grain state as a structure of arrays: one array per field, indexed by grain.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -58,6 +59,15 @@ struct Particles {
     apply(inverse_mass);
     apply(inverse_inertia);
     apply(id);
+  }
+
+  /// Grain indices sorted by stable id: the order in which files list the grains.
+  std::vector<std::size_t> id_order() const {
+    std::vector<std::size_t> order(size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    if (id.size() == size())
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+    return order;
   }
 
   double max_radius() const {

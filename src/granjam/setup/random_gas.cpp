@@ -10,12 +10,6 @@
 namespace granjam {
 
 template <int D>
-double grain_volume(double r) {
-  if constexpr (D == 3) return 4.0 / 3.0 * M_PI * r * r * r;
-  return M_PI * r * r;
-}
-
-template <int D>
 GasState<D> random_gas(std::size_t n, double radius, double density, double phi, std::uint64_t seed) {
   if (n < 2) throw InputError("--n", fmt::format("must be at least 2 (got {})", n));
   return random_gas<D>(std::vector<double>(n, radius), density, phi, seed);
@@ -113,8 +107,6 @@ template GasState<2> random_gas<2>(std::size_t, double, double, double, std::uin
 template GasState<2> random_gas<2>(const std::vector<double>&, double, double, std::uint64_t);
 template GasState<3> random_gas<3>(const std::vector<double>&, double, double, std::uint64_t);
 template GasState<3> random_gas<3>(std::size_t, double, double, double, std::uint64_t);
-template double grain_volume<2>(double);
-template double grain_volume<3>(double);
 template void randomize_velocities<2>(Particles<2>&, double, std::mt19937_64&);
 template void randomize_velocities<3>(Particles<3>&, double, std::mt19937_64&);
 

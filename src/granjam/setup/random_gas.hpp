@@ -31,10 +31,6 @@ GasState<D> random_gas(std::size_t n, double radius, double density, double phi,
 template <int D>
 GasState<D> random_gas(const std::vector<double>& radii, double density, double phi, std::uint64_t seed);
 
-/// Volume (area in 2D) of a grain of radius r as counted in the volume fraction.
-template <int D>
-double grain_volume(double r);
-
 /// Gives every grain a velocity with components uniform in [-speed, speed], then removes the
 /// mean so that the total momentum is zero.
 template <int D>
