@@ -50,16 +50,14 @@ Angular<D> angular_momentum(const Particles<D>& p) {
 
 template <int D>
 double Stress<D>::pressure() const {
-  double t = 0.0;
-  for (int a = 0; a < D; ++a) t += contact[a][a] + kinetic[a][a];
-  return t / D;
+  Tensor<D> total = contact;
+  for (int a = 0; a < D; ++a) total[a][a] += kinetic[a][a];
+  return trace_over_dim<D>(total);
 }
 
 template <int D>
 double Stress<D>::contact_pressure() const {
-  double t = 0.0;
-  for (int a = 0; a < D; ++a) t += contact[a][a];
-  return t / D;
+  return trace_over_dim<D>(contact);
 }
 
 template <int D>
@@ -67,15 +65,13 @@ Stress<D> stress(const Engine<D>& e) {
   Stress<D> s;
   const auto& p = e.particles();
   const auto& slots = e.slots();
+  s.contact = love_weber_contact_stress<D>(e.box().volume(), slots.size(), [&](std::size_t c, Vec<D>& r, Vec<D>& f) {
+    if (!(slots[c].overlap > 0.0)) return false;
+    r = e.box().minimum_image(p.position[e.neighbors().second(c)] - p.position[e.neighbors().first(c)]);
+    f = -slots[c].force_on_first;
+    return true;
+  });
   const double inv_volume = 1.0 / e.box().volume();
-  for (std::size_t c = 0; c < slots.size(); ++c) {
-    if (!(slots[c].overlap > 0.0)) continue;
-    const int i = e.neighbors().first(c), j = e.neighbors().second(c);
-    const Vec<D> r = e.box().minimum_image(p.position[j] - p.position[i]);
-    const Vec<D> force_on_j = -slots[c].force_on_first;
-    for (int a = 0; a < D; ++a)
-      for (int b = 0; b < D; ++b) s.contact[a][b] += r[a] * force_on_j[b] * inv_volume;
-  }
   for (std::size_t i = 0; i < p.size(); ++i)
     for (int a = 0; a < D; ++a)
       for (int b = 0; b < D; ++b) s.kinetic[a][b] += p.mass[i] * p.velocity[i][a] * p.velocity[i][b] * inv_volume;

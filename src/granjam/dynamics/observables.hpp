@@ -7,6 +7,7 @@
 #include <cstddef>
 
 #include "granjam/dynamics/engine.hpp"
+#include "granjam/dynamics/love_weber.hpp"
 
 namespace granjam {
 
@@ -34,9 +35,6 @@ Vec<D> linear_momentum(const Particles<D>& p);
 /// sum m x x v + I omega about the origin (use for isolated clusters away from the boundary).
 template <int D>
 Angular<D> angular_momentum(const Particles<D>& p);
-
-template <int D>
-using Tensor = std::array<std::array<double, D>, D>;
 
 /// Love–Weber stress, sigma_ab = (1/V) [ sum_contacts r_ij,a F_j,b + sum_i m c_a c_b ], positive in
 /// compression (Pa; N/m in 2D). Grain–wall contacts are not included.
