@@ -50,6 +50,8 @@ add_library(granjam_core
   src/granjam/io/atomic_file.cpp
   src/granjam/io/visual_formats.cpp
   src/granjam/io/packing_file.cpp
+  src/granjam/analysis/contact_network.cpp
+  src/granjam/analysis/network_statistics.cpp
 )
 target_include_directories(granjam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(granjam_core PUBLIC fmt::fmt PRIVATE granjam_warnings)

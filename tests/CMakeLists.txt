@@ -31,3 +31,5 @@ add_test(NAME packing_h5py
                  $<TARGET_FILE:test_packing_file> ${CMAKE_CURRENT_SOURCE_DIR}/python/test_h5py_reads.py)
 set_tests_properties(packing_h5py PROPERTIES LABELS unit SKIP_RETURN_CODE 77 ENVIRONMENT OMP_NUM_THREADS=1)
 granjam_test(test_time_step_advisor unit unit/test_time_step_advisor.cpp)
+granjam_test(test_contact_network unit unit/test_contact_network.cpp)
+granjam_test(test_network_statistics unit unit/test_network_statistics.cpp)
