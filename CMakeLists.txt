@@ -69,6 +69,7 @@ add_executable(granjam
   apps/granjam/cmd_simulate.cpp
   apps/granjam/cmd_bench.cpp
   apps/granjam/cmd_export.cpp
+  apps/granjam/cmd_info.cpp
 )
 target_link_libraries(granjam PRIVATE granjam_core CLI11::CLI11 nlohmann_json::nlohmann_json granjam_warnings)
 install(TARGETS granjam granjam_core)

@@ -9,5 +9,6 @@ void register_impact(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_bench(CLI::App& app);
 void register_export(CLI::App& app);
+void register_info(CLI::App& app);
 
 }  // namespace granjam::cli

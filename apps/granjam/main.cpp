@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   granjam::cli::register_impact(app);
   granjam::cli::register_bench(app);
   granjam::cli::register_export(app);
+  granjam::cli::register_info(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

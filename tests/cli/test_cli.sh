@@ -111,6 +111,50 @@ if "$granjam" simulate --dim 2 --n 300 --steps 200 --phi-init 0.4 --phi-final 0.
 else
   fail "simulate -o / export of a packing file: $(cat "$err")"
 fi
+# info: the contact network of a packing file, as JSON (2D, mu = 0.3 from the file) and as text.
+if "$granjam" simulate --dim 2 --n 300 --steps 3000 --phi-init 0.4 --phi-final 0.8 --quiet -o "$cache/d2.h5" >/dev/null 2>"$err" &&
+  "$granjam" info "$cache/d2.h5" --json >"$out" 2>>"$err" &&
+  "$python" -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["dim"] == 2 and d["n"] == 300 and d["mu"] == 0.3, d
+assert abs(d["z_all"] - 2 * d["contacts"] / d["n"]) < 1e-12
+assert d["rattler_min_contacts"] == 2 and sorted(d["z_by_rule"]) == ["1", "2", "3"]
+assert d["z"] == d["z_by_rule"]["2"]["z"] and d["rattler_fraction"] == d["z_by_rule"]["2"]["rattler_fraction"]
+assert sorted(d["sliding_fraction"]) == ["0.001", "0.01", "1e-06"] and d["sliding_tolerance"] == 0.001
+assert 0 <= d["psi6"] <= 1 and "q6" not in d
+assert len(d["stress"]) == 2 and len(d["fabric"]) == 2 and abs(d["fabric"][0][0] + d["fabric"][1][1] - 1) < 1e-12
+assert abs(d["pressure"] - (d["stress"][0][0] + d["stress"][1][1]) / 2) < 1e-9 * abs(d["pressure"])
+for k in ["phi", "kappa", "n_m", "isostatic_margin", "force_residual", "torque_residual", "force_threshold"]:
+    assert k in d, k
+assert d["backbone_contacts"] > 100 and 0 < d["sliding_fraction"]["0.01"] <= 1, d
+' "$out" && "$granjam" info "$cache/d2.h5" >"$out" 2>"$err" && grep -q "^  z  " "$out" && grep -q "psi6" "$out"; then
+  passed=$((passed + 1))
+else
+  fail "info: $(cat "$err") $(head -c 300 "$out")"
+fi
+# info on a 3D packing with mu = inf: nothing slides, Q6 reported, the rule and tolerances settable.
+if "$granjam" simulate --n 300 --steps 400 --phi-init 0.3 --phi-final 0.5 --mu inf --quiet -o "$cache/s3.h5" >/dev/null 2>"$err" &&
+  "$granjam" info "$cache/s3.h5" --json --rattler-min-contacts 1 --sliding-tolerance 0.1,0 --force-threshold 0 >"$out" 2>>"$err" &&
+  "$python" -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["dim"] == 3 and d["mu"] == "inf" and "q6" in d and "psi6" not in d, d
+assert d["rattler_min_contacts"] == 1 and d["z"] == d["z_by_rule"]["1"]["z"] and d["force_threshold"] == 0
+assert d["sliding_fraction"] == {"0.1": 0, "0": 0} and d["n_m"] == 0 and d["sliding_tolerance"] == 0.1
+' "$out"; then
+  passed=$((passed + 1))
+else
+  fail "info --json (3D, mu = inf): $(cat "$err") $(head -c 300 "$out")"
+fi
+expect_error 2 "/nonexistent.h5" info /nonexistent.h5
+expect_error 2 "$cache/s.data" info "$cache/s.data"
+expect_error 2 "--rattler-min-contacts" info "$cache/s.h5" --rattler-min-contacts 0
+expect_error 2 "--rattler-min-contacts" info "$cache/s.h5" --rattler-min-contacts two
+expect_error 2 "--force-threshold" info "$cache/s.h5" --force-threshold -1
+expect_error 2 "--force-threshold" info "$cache/s.h5" --force-threshold abc
+expect_error 2 "--sliding-tolerance" info "$cache/s.h5" --sliding-tolerance 1e-3,1.5
+expect_error 2 "--mu" info "$cache/s.h5" --mu -1
 rm -rf "$cache"
 
 # The same seed gives the same bits; another thread count too.

@@ -1,0 +1,273 @@
+// granjam info: the contact network of a packing file — volume fraction, contact stress and
+// pressure, coordination number with rattlers removed (and by other rules), fabric, sliding
+// fraction, mobilised contacts and the margin of generalised isostaticity, kappa, crystalline
+// order, force and torque balance. Definitions: docs/analysis.md.
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "granjam/analysis/contact_network.hpp"
+#include "granjam/analysis/network_statistics.hpp"
+#include "granjam/io/packing_file.hpp"
+#include "granjam/util/errors.hpp"
+
+namespace granjam::cli {
+namespace {
+
+struct InfoOptions {
+  std::string input;
+  bool json = false;
+  double force_threshold = analysis::kDefaultForceBearingThreshold;
+  std::optional<int> rattler_min_contacts;
+  std::optional<std::string> sliding_tolerances;  // comma-separated; unset: the defaults
+  double mu_override = 0.0;
+  bool has_mu_override = false;
+};
+
+/// The validated settings of one analysis.
+struct InfoSettings {
+  double force_threshold = 0.0;
+  std::optional<int> rattler_min_contacts;
+  std::vector<double> sliding_tolerances;  ///< the first one gives n_m and the margin
+};
+
+std::vector<double> parse_sliding_tolerances(const std::optional<std::string>& given) {
+  if (!given) return analysis::kDefaultSlidingTolerances;
+  const std::string& text = *given;
+  std::vector<double> list;
+  std::stringstream items(text);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    std::size_t used = 0;
+    double value = NAN;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size() || !(value >= 0.0 && value < 1.0))
+      throw InputError("--sliding-tolerance", fmt::format("each entry must be a number in [0, 1) (got '{}')", item));
+    list.push_back(value);
+  }
+  if (list.empty() || text.back() == ',')  // getline drops a trailing empty entry
+    throw InputError("--sliding-tolerance", fmt::format("must be a comma-separated list of numbers in [0, 1) (got '{}')", text));
+  return list;
+}
+
+InfoSettings validate(const InfoOptions& o) {
+  InfoSettings s;
+  if (!(o.force_threshold >= 0.0) || !std::isfinite(o.force_threshold))
+    throw InputError("--force-threshold", fmt::format("must be a finite number >= 0 (got {})", o.force_threshold));
+  s.force_threshold = o.force_threshold;
+  if (o.rattler_min_contacts && *o.rattler_min_contacts < 1)
+    throw InputError("--rattler-min-contacts", fmt::format("must be at least 1 (got {})", *o.rattler_min_contacts));
+  s.rattler_min_contacts = o.rattler_min_contacts;
+  s.sliding_tolerances = parse_sliding_tolerances(o.sliding_tolerances);
+  return s;
+}
+
+double friction_of(const InfoOptions& o, const io::PackingMetadata& metadata) {
+  if (o.has_mu_override) return o.mu_override;
+  const auto it = metadata.numbers.find("mu");
+  if (it == metadata.numbers.end())
+    throw InputError(o.input, fmt::format("packing file '{}' has no float64 root attribute 'mu'; give it with --mu",
+                                          o.input));
+  if (!(it->second >= 0.0))
+    throw InputError(o.input, fmt::format("packing file '{}': attribute mu must be >= 0 or inf (got {})", o.input,
+                                          it->second));
+  return it->second;
+}
+
+nlohmann::json optional_json(const std::optional<double>& v) {
+  if (!v) return nullptr;
+  return *v;
+}
+
+std::string optional_text(const std::optional<double>& v) { return v ? fmt::format("{:.4g}", *v) : "undefined"; }
+
+template <int D>
+nlohmann::json tensor_json(const Tensor<D>& t) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int a = 0; a < D; ++a) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int b = 0; b < D; ++b) row.push_back(t[a][b]);
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+template <int D>
+std::string tensor_text(const Tensor<D>& t) {
+  std::string s;
+  for (int a = 0; a < D; ++a) {
+    s += a == 0 ? "[" : " [";
+    for (int b = 0; b < D; ++b) s += fmt::format("{}{:.4g}", b == 0 ? "" : ", ", t[a][b]);
+    s += "]";
+  }
+  return s;
+}
+
+std::string tolerance_key(double eps_s) { return fmt::format("{:g}", eps_s); }
+
+template <int D>
+void run(const InfoOptions& o, const InfoSettings& s) {
+  using namespace analysis;
+  const io::Packing<D> packing = io::read_packing<D>(o.input);
+  const double mu = friction_of(o, packing.metadata);
+  const ContactNetwork<D> net = network_from_packing(packing);
+  const int m = s.rattler_min_contacts.value_or(default_rattler_min_contacts(D, mu));
+  const RattlerAnalysis r = remove_rattlers(net.grain_count(), net.pairs, net.normal_force, s.force_threshold, m);
+
+  // The files hold static packings: the pressure is the contact part of the Love–Weber stress.
+  const Tensor<D> sigma = contact_stress(net);
+  const double pressure = trace_over_dim<D>(sigma);
+  const double phi = volume_fraction(net);
+  const double z_all = coordination_all(net);
+  const Tensor<D> fabric = fabric_tensor(net, r);
+  const BalanceResiduals residuals = balance_residuals(net, r);
+  const std::optional<double> kappa = force_ratio_kappa(net, r);
+  double bond_order = 0.0;  // Q6 in 3D, |<psi_6>| in 2D, over every contact
+  if constexpr (D == 3)
+    bond_order = steinhardt_q6(net);
+  else
+    bond_order = hexatic_psi6(net);
+  const double primary_eps = s.sliding_tolerances.front();
+  const std::optional<double> n_m = mobilised_contacts_per_grain(net, r, mu, primary_eps);
+  std::optional<double> bound, margin;
+  if (n_m) {
+    bound = generalised_isostatic_bound(D, *n_m);
+    margin = r.z - *bound;
+  }
+
+  std::vector<int> rules = {D + 1, 2, 1};
+  std::vector<RattlerAnalysis> by_rule;
+  for (int rule : rules) by_rule.push_back(remove_rattlers(net.grain_count(), net.pairs, net.normal_force,
+                                                           s.force_threshold, rule));
+
+  if (o.json) {
+    nlohmann::json z_by_rule = nlohmann::json::object();
+    for (std::size_t k = 0; k < rules.size(); ++k)
+      z_by_rule[std::to_string(rules[k])] = {{"z", by_rule[k].z}, {"rattler_fraction", by_rule[k].rattler_fraction}};
+    nlohmann::json sliding = nlohmann::json::object(), n_m_by = nlohmann::json::object(),
+                   margin_by = nlohmann::json::object();
+    for (double eps_s : s.sliding_tolerances) {
+      sliding[tolerance_key(eps_s)] = optional_json(sliding_fraction(net, r, mu, eps_s));
+      const auto n = mobilised_contacts_per_grain(net, r, mu, eps_s);
+      n_m_by[tolerance_key(eps_s)] = optional_json(n);
+      margin_by[tolerance_key(eps_s)] =
+          n ? nlohmann::json(r.z - generalised_isostatic_bound(D, *n)) : nlohmann::json(nullptr);
+    }
+    nlohmann::json j = {{"file", o.input},
+                        {"dim", D},
+                        {"n", net.grain_count()},
+                        {"contacts", net.contact_count()},
+                        {"mu", friction_json(mu)},
+                        {"phi", phi},
+                        {"pressure", pressure},
+                        {"stress", tensor_json<D>(sigma)},
+                        {"stress_part", "contact"},
+                        {"force_threshold", s.force_threshold},
+                        {"force_threshold_newtons", r.force_threshold},
+                        {"rattler_min_contacts", m},
+                        {"z", r.z},
+                        {"rattlers", r.rattler_count},
+                        {"rattler_fraction", r.rattler_fraction},
+                        {"backbone_contacts", r.backbone_contacts},
+                        {"mean_normal_force", r.mean_normal_force},
+                        {"z_all", z_all},
+                        {"z_by_rule", z_by_rule},
+                        {"fabric", tensor_json<D>(fabric)},
+                        {"sliding_tolerance", primary_eps},
+                        {"sliding_fraction", sliding},
+                        {"sliding_flag_fraction", optional_json(sliding_flag_fraction(net, r))},
+                        {"n_m", optional_json(n_m)},
+                        {"n_m_by_tolerance", n_m_by},
+                        {"isostatic_bound", optional_json(bound)},
+                        {"isostatic_margin", optional_json(margin)},
+                        {"isostatic_margin_by_tolerance", margin_by},
+                        {"kappa", optional_json(kappa)},
+                        {"force_residual", residuals.force},
+                        {"torque_residual", residuals.torque}};
+    if constexpr (D == 3)
+      j["q6"] = bond_order;
+    else
+      j["psi6"] = bond_order;
+    print_json(j);
+    return;
+  }
+
+  const char* unit = D == 3 ? "Pa" : "N/m";
+  std::cout << fmt::format("granjam info: {} ({}D, {} grains, {} contacts, mu = {})\n", o.input, D, net.grain_count(),
+                           net.contact_count(), mu);
+  std::cout << fmt::format("  volume fraction     {:.5f}\n", phi);
+  std::cout << fmt::format("  pressure            {:.5g} {} (contact part of the Love-Weber stress)\n", pressure, unit);
+  std::cout << fmt::format("  stress              {} {}\n", tensor_text<D>(sigma), unit);
+  std::cout << fmt::format("  force-bearing       F_n > {:g} <F_n> = {:.4g} N\n", s.force_threshold, r.force_threshold);
+  std::cout << fmt::format("  z                   {:.4f} (rattlers: fewer than m = {} contacts, {} grains = {:.2f} %)\n",
+                           r.z, m, r.rattler_count, 100.0 * r.rattler_fraction);
+  std::cout << "  z by rule          ";
+  for (std::size_t k = 0; k < rules.size(); ++k)
+    std::cout << fmt::format(" m = {}: {:.4f} ({:.2f} % rattlers){}", rules[k], by_rule[k].z,
+                             100.0 * by_rule[k].rattler_fraction, k + 1 < rules.size() ? ";" : "\n");
+  std::cout << fmt::format("  z_all               {:.4f} (every contact, every grain)\n", z_all);
+  std::cout << fmt::format("  fabric              {} (per contact, trace 1)\n", tensor_text<D>(fabric));
+  std::cout << "  sliding fraction   ";
+  for (std::size_t k = 0; k < s.sliding_tolerances.size(); ++k)
+    std::cout << fmt::format(" eps_s = {:g}: {}{}", s.sliding_tolerances[k],
+                             optional_text(sliding_fraction(net, r, mu, s.sliding_tolerances[k])),
+                             k + 1 < s.sliding_tolerances.size() ? ";" : "\n");
+  std::cout << fmt::format("  sliding flag        {} of the backbone contacts\n",
+                           optional_text(sliding_flag_fraction(net, r)));
+  std::cout << fmt::format("  n_m                 {} sliding contacts per non-rattler (eps_s = {:g})\n",
+                           optional_text(n_m), primary_eps);
+  std::cout << fmt::format("  isostatic margin    z - (d + 1 + 2 n_m / d) = {}\n", optional_text(margin));
+  std::cout << fmt::format("  kappa               {} (<F_n> / <|F_t|>)\n", optional_text(kappa));
+  if constexpr (D == 3)
+    std::cout << fmt::format("  Q6                  {:.4f} (global, every contact)\n", bond_order);
+  else
+    std::cout << fmt::format("  psi6                {:.4f} (global |<psi_6>|, every contact)\n", bond_order);
+  std::cout << fmt::format("  force residual      {:.3g} <F_n> (largest on a non-rattler)\n", residuals.force);
+  std::cout << fmt::format("  torque residual     {:.3g} <F_n><R>\n", residuals.torque);
+}
+
+}  // namespace
+
+void register_info(CLI::App& app) {
+  auto o = std::make_shared<InfoOptions>();
+  auto* cmd = app.add_subcommand("info", "Contact network of a packing file: phi, stress, z, rattlers, fabric, sliding, "
+                                         "isostaticity, kappa, crystalline order, force balance");
+  cmd->add_option("packing", o->input, "granjam packing file (HDF5)")->required();
+  cmd->add_flag("--json", o->json, "print one JSON object");
+  cmd->add_option("--force-threshold", o->force_threshold,
+                  "a contact bears force when F_n > EPS <F_n> (<F_n> over every contact)")
+      ->type_name("EPS")
+      ->capture_default_str();
+  cmd->add_option("--rattler-min-contacts", o->rattler_min_contacts,
+                  "rattlers have fewer than M force-bearing contacts, removed iteratively (default: d + 1 at mu = 0, "
+                  "else 2)")
+      ->type_name("M");
+  cmd->add_option("--sliding-tolerance", o->sliding_tolerances,
+                  "comma-separated eps_s: a contact slides when |F_t| >= (1 - eps_s) mu F_n; the first gives n_m "
+                  "and the isostatic margin (default 1e-3,1e-6,1e-2)")
+      ->type_name("LIST");
+  auto* mu = add_friction_option(*cmd, o->mu_override, "friction coefficient, instead of the file's attribute mu");
+  cmd->callback([o, mu] {
+    o->has_mu_override = mu->count() > 0;
+    const InfoSettings settings = validate(*o);
+    const int dim = io::packing_dimension(o->input);
+    if (dim == 2)
+      run<2>(*o, settings);
+    else
+      run<3>(*o, settings);
+  });
+}
+
+}  // namespace granjam::cli
