@@ -1,6 +1,6 @@
 // The contact network of a packing: construction from an engine or a packing file, iterative
 // rattler removal, force and torque balance, Love–Weber stress, volume fraction.
-// Definitions: docs/analysis.md.
+// Definitions and equation numbers (A1)-(A4), (A13), (A14): docs/analysis.md.
 #include "granjam/analysis/contact_network.hpp"
 
 #include <cmath>
@@ -190,7 +190,7 @@ BalanceResiduals balance_residuals(const ContactNetwork<D>& net, const RattlerAn
 
 template <int D>
 Tensor<D> contact_stress(const ContactNetwork<D>& net) {
-  // sigma_ab = (1/V) sum r_a F_b, F = F_n n - F_t the force on j (love_weber.hpp).
+  // (A13) sigma_ab = (1/V) sum r_a F_b, F = F_n n - F_t the force on j (love_weber.hpp).
   return love_weber_contact_stress<D>(net.box.volume(), net.contact_count(), [&](std::size_t c, Vec<D>& r, Vec<D>& f) {
     const auto [i, j] = net.pairs[c];
     r = net.box.minimum_image(net.position[j] - net.position[i]);
@@ -201,6 +201,7 @@ Tensor<D> contact_stress(const ContactNetwork<D>& net) {
 
 template <int D>
 double volume_fraction(const ContactNetwork<D>& net) {
+  // (A14) sum of grain volumes (disk areas in 2D) over the box volume.
   double grains = 0.0;
   for (double r : net.radius) grains += grain_volume<D>(r);
   return grains / net.box.volume();
