@@ -52,6 +52,11 @@ add_library(granjam_core
   src/granjam/io/packing_file.cpp
   src/granjam/analysis/contact_network.cpp
   src/granjam/analysis/network_statistics.cpp
+  src/granjam/setup/grain_sizes.cpp
+  src/granjam/protocol/frictionless_gas.cpp
+  src/granjam/protocol/jamming_extrapolation.cpp
+  src/granjam/protocol/static_criteria.cpp
+  src/granjam/protocol/pack_protocol.cpp
 )
 target_include_directories(granjam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(granjam_core PUBLIC fmt::fmt PRIVATE granjam_warnings)
@@ -69,6 +74,7 @@ add_executable(granjam
   apps/granjam/cmd_simulate.cpp
   apps/granjam/cmd_bench.cpp
   apps/granjam/cmd_export.cpp
+  apps/granjam/cmd_pack.cpp
   apps/granjam/cmd_info.cpp
 )
 target_link_libraries(granjam PRIVATE granjam_core CLI11::CLI11 nlohmann_json::nlohmann_json granjam_warnings)

@@ -33,3 +33,4 @@ set_tests_properties(packing_h5py PROPERTIES LABELS unit SKIP_RETURN_CODE 77 ENV
 granjam_test(test_time_step_advisor unit unit/test_time_step_advisor.cpp)
 granjam_test(test_contact_network unit unit/test_contact_network.cpp)
 granjam_test(test_network_statistics unit unit/test_network_statistics.cpp)
+granjam_test(test_pack_protocol physics physics/test_pack_protocol.cpp)

@@ -9,6 +9,7 @@ void register_impact(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_bench(CLI::App& app);
 void register_export(CLI::App& app);
+void register_pack(CLI::App& app);
 void register_info(CLI::App& app);
 
 }  // namespace granjam::cli

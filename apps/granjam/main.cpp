@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   granjam::cli::register_impact(app);
   granjam::cli::register_bench(app);
   granjam::cli::register_export(app);
+  granjam::cli::register_pack(app);
   granjam::cli::register_info(app);
   try {
     app.parse(argc, argv);
@@ -32,6 +33,9 @@ int main(int argc, char** argv) {
   } catch (const granjam::BlowUpError& e) {
     std::cerr << "granjam: " << e.what() << '\n';
     return 3;
+  } catch (const granjam::NotConvergedError& e) {
+    std::cerr << "granjam: " << e.what() << '\n';
+    return 4;
   } catch (const std::exception& e) {
     std::cerr << "granjam: internal error: " << e.what() << '\n';
     return 1;

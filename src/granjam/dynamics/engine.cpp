@@ -7,6 +7,7 @@
 
 #include "granjam/contact/contact_kinematics.hpp"
 #include "granjam/contact/restitution_map.hpp"
+#include "granjam/io/binary_stream.hpp"
 #include "granjam/material/validate.hpp"
 #include "granjam/neighbor/spatial_order.hpp"
 #include "granjam/util/errors.hpp"
@@ -299,6 +300,98 @@ std::size_t Engine<D>::memory_bytes() const {
   return bytes(p.position) + bytes(p.velocity) + bytes(p.angular_velocity) + bytes(p.force) + bytes(p.torque) +
          bytes(p.radius) + bytes(p.mass) + bytes(p.inverse_mass) + bytes(p.inverse_inertia) + bytes(p.id) +
          bytes(slots_) + bytes(histories_) + bytes(wall_contacts_) + neighbors_.memory_bytes();
+}
+
+template <int D>
+void Engine<D>::save_state(io::BinaryWriter& out) const {
+  out.put<std::int32_t>(D);
+  out.put(box_.lengths());
+  out.put(box_.strain_rate());
+  const Particles<D>& p = particles_;
+  out.put_vector(p.position);
+  out.put_vector(p.velocity);
+  out.put_vector(p.angular_velocity);
+  out.put_vector(p.force);
+  out.put_vector(p.torque);
+  out.put_vector(p.radius);
+  out.put_vector(p.mass);
+  out.put_vector(p.inverse_mass);
+  out.put_vector(p.inverse_inertia);
+  out.put_vector(p.id);
+  neighbors_.save_state(out);
+  out.put_vector(slots_);
+  out.put_vector(histories_);
+  out.put<std::uint64_t>(walls_.size());
+  out.put_vector(wall_contacts_);
+  out.put(settings_.time_step);
+  out.put(settings_.background_damping);
+  out.put(time_);
+  out.put(step_);
+  out.put(neighbor_builds_);
+}
+
+template <int D>
+void Engine<D>::read_grains(io::BinaryReader& in, PeriodicBox<D>& box, Particles<D>& p) {
+  if (in.get<std::int32_t>() != D) throw std::runtime_error("the checkpoint is for another dimension");
+  box = PeriodicBox<D>(in.get<Vec<D>>());
+  box.set_strain_rate(in.get<Vec<D>>());
+  in.get_vector(p.position);
+  in.get_vector(p.velocity);
+  in.get_vector(p.angular_velocity);
+  in.get_vector(p.force);
+  in.get_vector(p.torque);
+  in.get_vector(p.radius);
+  in.get_vector(p.mass);
+  in.get_vector(p.inverse_mass);
+  in.get_vector(p.inverse_inertia);
+  in.get_vector(p.id);
+  const std::size_t n = p.position.size();
+  for (std::size_t size : {p.velocity.size(), p.angular_velocity.size(), p.force.size(), p.torque.size(),
+                           p.radius.size(), p.mass.size(), p.inverse_mass.size(), p.inverse_inertia.size(), p.id.size()})
+    if (size != n) throw std::runtime_error("grain arrays of different lengths");
+}
+
+template <int D>
+void Engine<D>::restore_dynamics(io::BinaryReader& in) {
+  const std::size_t n = particles_.size();
+  neighbors_.restore_state(in, n);
+  in.get_vector(slots_);
+  in.get_vector(histories_);
+  if (slots_.size() != neighbors_.pair_count() || histories_.size() != neighbors_.pair_count())
+    throw std::runtime_error("contact slots do not match the neighbour list");
+  if (in.get<std::uint64_t>() != walls_.size()) throw std::runtime_error("the checkpoint has other walls");
+  in.get_vector(wall_contacts_);
+  if (wall_contacts_.size() != n * walls_.size()) throw std::runtime_error("wall contacts do not match the grains");
+  in.get(settings_.time_step);
+  in.get(settings_.background_damping);
+  in.get(time_);
+  in.get(step_);
+  in.get(neighbor_builds_);
+}
+
+template <int D>
+void Engine<D>::restore_state(io::BinaryReader& in) {
+  read_grains(in, box_, particles_);
+  restore_dynamics(in);
+}
+
+template <int D>
+Engine<D> Engine<D>::from_state(const EngineSettings& settings, io::BinaryReader& in, std::vector<Wall> walls) {
+  PeriodicBox<D> box;
+  Particles<D> grains;
+  read_grains(in, box, grains);
+  Engine<D> e(settings, box, grains, std::move(walls));
+  // The constructor may have reordered the grains: put back the saved order and box.
+  e.box_ = box;
+  e.particles_ = std::move(grains);
+  e.restore_dynamics(in);
+  return e;
+}
+
+template <int D>
+void Engine<D>::set_background_damping(double rate) {
+  require_non_negative("--background-damping", rate);
+  settings_.background_damping = rate;
 }
 
 template class Engine<2>;

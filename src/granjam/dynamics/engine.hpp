@@ -17,6 +17,10 @@
 #include "granjam/particles/particles.hpp"
 
 namespace granjam {
+namespace io {
+class BinaryWriter;
+class BinaryReader;
+}  // namespace io
 
 /// Run-constant settings of the engine, in SI units. Names in errors are the CLI's option names.
 struct EngineSettings {
@@ -93,6 +97,19 @@ class Engine {
   std::uint64_t neighbor_builds() const { return neighbor_builds_; }
   const std::vector<ContactSlot<D>>& slots() const { return slots_; }
   const std::vector<TangentialHistory<D>>& histories() const { return histories_; }
+  /// Checkpoints: the whole dynamic state (grains in their current order with forces, box and
+  /// strain rate, neighbour list, slots, tangential histories, wall contacts, time step, clock),
+  /// so that a restored engine continues with the same bits as the saved one.
+  void save_state(io::BinaryWriter& out) const;
+  /// Restores a state saved by an engine built with the same settings, replacing this one's.
+  /// Throws std::runtime_error when the saved state does not fit (other dimension, walls).
+  void restore_state(io::BinaryReader& in);
+  /// A new engine with `settings` and `walls` continuing a saved state.
+  static Engine from_state(const EngineSettings& settings, io::BinaryReader& in, std::vector<Wall> walls = {});
+
+  /// Background damping rate gamma_b [1/s] from the next step on.
+  void set_background_damping(double rate);
+
   /// Grain–wall state of grain p and wall w.
   const WallContact<D>& wall_contact(std::size_t p, std::size_t w) const { return wall_contacts_[p * walls_.size() + w]; }
 
@@ -107,6 +124,10 @@ class Engine {
   void compute_forces(double history_dt, double half_kick);
   /// First half kick and drift (with the affine remap and the periodic wrap) in one pass.
   void kick_and_drift(double dt);
+  /// The first part of a saved state: box and grains.
+  static void read_grains(io::BinaryReader& in, PeriodicBox<D>& box, Particles<D>& p);
+  /// The rest of a saved state, for these grains.
+  void restore_dynamics(io::BinaryReader& in);
 
   EngineSettings settings_;
   PeriodicBox<D> box_;

@@ -83,13 +83,22 @@ class WriteError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Creation properties without modification times, so that the same state gives the same bytes.
+Handle untimed_objects(hid_t property_class) {
+  Handle p(H5Pcreate(property_class), H5Pclose);
+  if (!p.valid() || H5Pset_obj_track_times(p.get(), false) < 0) throw WriteError("cannot create HDF5 properties");
+  return p;
+}
+
 /// Creates a dataset `name` (relative to `loc`) of the given shape and file type and writes
 /// `data` (memory type `mem_type`) into it. Zero-sized shapes give empty datasets.
 void write_dataset(hid_t loc, const char* name, const std::vector<hsize_t>& dims, hid_t file_type, hid_t mem_type,
                    const void* data) {
   Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
   if (!space.valid()) throw WriteError(fmt::format("cannot create the dataspace of {}", name));
-  Handle set(H5Dcreate2(loc, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
+  Handle set(H5Dcreate2(loc, name, file_type, space.get(), H5P_DEFAULT, untimed_objects(H5P_DATASET_CREATE).get(),
+                        H5P_DEFAULT),
+             H5Dclose);
   if (!set.valid()) throw WriteError(fmt::format("cannot create dataset {}", name));
   hsize_t count = 1;
   for (hsize_t d : dims) count *= d;
@@ -109,7 +118,7 @@ void write_attribute(hid_t loc, const std::string& name, hid_t file_type, hid_t 
 }
 
 Handle make_group(hid_t file, const char* name) {
-  Handle g(H5Gcreate2(file, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+  Handle g(H5Gcreate2(file, name, H5P_DEFAULT, untimed_objects(H5P_GROUP_CREATE).get(), H5P_DEFAULT), H5Gclose);
   if (!g.valid()) throw WriteError(fmt::format("cannot create group {}", name));
   return g;
 }
@@ -211,6 +220,12 @@ void write_content(hid_t file, const Packing<D>& p) {
                   tangential.data());
     write_dataset(grp.get(), "sliding", {mm}, H5T_STD_U8LE, H5T_NATIVE_UINT8, c.sliding.data());
   }
+  if (!p.metadata.series.empty()) {
+    Handle grp = make_group(file, "protocol");
+    for (const auto& [name, values] : p.metadata.series)
+      write_dataset(grp.get(), name.c_str(), {static_cast<hsize_t>(values.size())}, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                    values.data());
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -264,6 +279,26 @@ class Reader {
     std::vector<T> out(count);
     if (count > 0 && H5Dread(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
       fail(fmt::format("cannot read {}", name));
+    return out;
+  }
+
+  /// Every one-dimensional float64 dataset of group /protocol, if the group exists.
+  std::map<std::string, std::vector<double>> series() const {
+    std::map<std::string, std::vector<double>> out;
+    if (H5Lexists(file_.get(), "/protocol", H5P_DEFAULT) <= 0) return out;
+    std::vector<std::string> names;
+    auto collect = [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+      static_cast<std::vector<std::string>*>(data)->push_back(name);
+      return 0;
+    };
+    hsize_t index = 0;
+    if (H5Literate_by_name(file_.get(), "/protocol", H5_INDEX_NAME, H5_ITER_INC, &index, collect, &names,
+                            H5P_DEFAULT) < 0)
+      fail("cannot list /protocol");
+    for (const std::string& name : names) {
+      const std::string path = "/protocol/" + name;
+      out[name] = dataset<double>(path.c_str(), {length(path.c_str())}, H5T_FLOAT, H5T_NATIVE_DOUBLE);
+    }
     return out;
   }
 
@@ -481,7 +516,7 @@ void write_packing(const std::string& path, const Packing<D>& p) {
   }
   try {
     write_named_file_atomically(path, [&](const std::string& temp) {
-      Handle file(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+      Handle file(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, untimed_objects(H5P_FILE_CREATE).get(), H5P_DEFAULT), H5Fclose);
       if (!file.valid()) throw WriteError(fmt::format("cannot create HDF5 file '{}'", temp));
       write_content(file.get(), p);
       if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0 || !file.close())
@@ -500,6 +535,7 @@ Packing<D> read_packing(const std::string& path) {
 
   Packing<D> out;
   out.metadata = in.metadata();
+  out.metadata.series = in.series();
 
   const auto lengths = in.dataset<double>("/box/lengths", {static_cast<hsize_t>(D)}, H5T_FLOAT, H5T_NATIVE_DOUBLE);
   Vec<D> l;

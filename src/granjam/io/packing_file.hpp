@@ -14,6 +14,7 @@
 //   /contacts/normal_force      (M)    float64 [N] (also in 2D: the grains are spheres)
 //   /contacts/tangential_force  (M, D) float64, force on the first grain i
 //   /contacts/sliding     (M)      uint8 (1: at the Coulomb limit)
+//   /protocol/<name>      (K)      float64, optional: the metadata's series (e.g. the ladder)
 //
 // Grains are stored sorted by their stable id, so that a contact's indices refer to rows of the
 // /particles datasets (for ids 0..N-1, the row is the id). The box's strain rate is not stored:
@@ -43,6 +44,8 @@ struct PackingMetadata {
   std::map<std::string, double> numbers;
   std::map<std::string, std::int64_t> integers;
   std::map<std::string, std::string> strings;
+  /// One-dimensional float64 series (the protocol's ladder: /protocol/<name>).
+  std::map<std::string, std::vector<double>> series;
 
   friend bool operator==(const PackingMetadata&, const PackingMetadata&) = default;
 };

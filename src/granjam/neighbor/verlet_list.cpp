@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "granjam/io/binary_stream.hpp"
 #include "granjam/util/errors.hpp"
 #include "granjam/util/memory.hpp"
 #include "granjam/util/parallel.hpp"
@@ -192,6 +194,38 @@ template <int D>
 std::size_t VerletList<D>::memory_bytes() const {
   return capacity_bytes(row_offset_) + capacity_bytes(pair_i_) + capacity_bytes(pair_j_) +
          capacity_bytes(incident_offset_) + capacity_bytes(incident_) + capacity_bytes(reference_reduced_);
+}
+
+template <int D>
+void VerletList<D>::save_state(io::BinaryWriter& out) const {
+  out.put<std::uint8_t>(built_ ? 1 : 0);
+  out.put_vector(row_offset_);
+  out.put_vector(pair_i_);
+  out.put_vector(pair_j_);
+  out.put_vector(reference_reduced_);
+  out.put(reference_lengths_);
+  out.put(cutoff_);
+  out.put(contact_range_);
+}
+
+template <int D>
+void VerletList<D>::restore_state(io::BinaryReader& in, std::size_t n) {
+  built_ = in.get<std::uint8_t>() != 0;
+  in.get_vector(row_offset_);
+  in.get_vector(pair_i_);
+  in.get_vector(pair_j_);
+  in.get_vector(reference_reduced_);
+  in.get(reference_lengths_);
+  in.get(cutoff_);
+  in.get(contact_range_);
+  const bool fits = row_offset_.size() == n + 1 && pair_i_.size() == pair_j_.size() &&
+                    reference_reduced_.size() == n && row_offset_.back() == pair_j_.size();
+  if (!fits) throw std::runtime_error("neighbour list does not match the grains");
+  for (std::size_t s = 0; s < pair_j_.size(); ++s)
+    if (pair_i_[s] < 0 || pair_j_[s] < 0 || static_cast<std::size_t>(pair_i_[s]) >= n ||
+        static_cast<std::size_t>(pair_j_[s]) >= n)
+      throw std::runtime_error("neighbour list refers to a grain out of range");
+  build_incidence();
 }
 
 template class VerletList<2>;

@@ -10,6 +10,10 @@
 #include "granjam/geometry/vec.hpp"
 
 namespace granjam {
+namespace io {
+class BinaryWriter;
+class BinaryReader;
+}  // namespace io
 
 template <int D>
 class VerletList {
@@ -40,6 +44,12 @@ class VerletList {
   double cutoff() const { return cutoff_; }
   /// Bytes held by the list's arrays (capacities).
   std::size_t memory_bytes() const;
+
+  /// Checkpoints: the pairs, the reference positions of the build and the ranges, so that a
+  /// restored list makes the same rebuild decisions and slot order as the saved one.
+  void save_state(io::BinaryWriter& out) const;
+  /// Restores a saved list for `n` grains; throws std::runtime_error when it does not fit.
+  void restore_state(io::BinaryReader& in, std::size_t n);
 
  private:
   void build_incidence();

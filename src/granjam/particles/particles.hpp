@@ -70,6 +70,14 @@ struct Particles {
     return order;
   }
 
+  /// Velocities, spins, forces and torques set to zero (a packing at rest).
+  void set_at_rest() {
+    std::fill(velocity.begin(), velocity.end(), Vec<D>{});
+    std::fill(angular_velocity.begin(), angular_velocity.end(), Angular<D>{});
+    std::fill(force.begin(), force.end(), Vec<D>{});
+    std::fill(torque.begin(), torque.end(), Angular<D>{});
+  }
+
   double max_radius() const {
     double m = 0.0;
     for (double r : radius) m = r > m ? r : m;

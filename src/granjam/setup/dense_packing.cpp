@@ -33,10 +33,7 @@ GasState<D> dense_frictionless_packing(const std::vector<double>& radii, const M
   engine.box().set_isotropic_strain_rate(0.0);
   advance(c.relaxation_steps);
   GasState<D> out{engine.box(), engine.particles()};
-  for (auto& v : out.particles.velocity) v = Vec<D>{};
-  for (auto& w : out.particles.angular_velocity) w = Angular<D>{};
-  for (auto& f : out.particles.force) f = Vec<D>{};
-  for (auto& t : out.particles.torque) t = Angular<D>{};
+  out.particles.set_at_rest();
   return out;
 }
 

@@ -25,4 +25,11 @@ class BlowUpError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A run ended without reaching what was asked (a step cap before static equilibrium). The
+/// message says what was reached and what to change; the CLI exits with 4.
+class NotConvergedError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace granjam

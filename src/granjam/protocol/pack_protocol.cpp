@@ -1,0 +1,241 @@
+#include "granjam/protocol/pack_protocol.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "granjam/dynamics/observables.hpp"
+#include "granjam/dynamics/time_step_advisor.hpp"
+#include "granjam/io/binary_stream.hpp"
+#include "granjam/material/validate.hpp"
+#include "granjam/util/errors.hpp"
+
+namespace granjam {
+namespace {
+
+constexpr const char* kCheckpointMagic = "granjam pack checkpoint, format 1";
+
+EngineSettings engine_settings_for(const PackProtocolSettings& s, double first_time_step) {
+  EngineSettings e = s.engine;
+  e.time_step = first_time_step;
+  return e;
+}
+
+}  // namespace
+
+void PackProtocolSettings::validate() const {
+  granjam::validate(engine_settings_for(*this, 1.0));
+  if (pressures.empty()) throw InputError("--pressure", "needs at least one target pressure");
+  for (std::size_t k = 0; k < pressures.size(); ++k) {
+    require_positive("--pressure", pressures[k]);
+    require_finite("--pressure", pressures[k]);
+    if (k > 0 && !(pressures[k] > pressures[k - 1]))
+      throw InputError("--pressure", "the ladder of target pressures must increase");
+  }
+  require_positive("--inertial-number", inertial_number);
+  require_positive("--controller-gain", controller_gain);
+  if (background_damping) require_non_negative("--background-damping", *background_damping);
+  require_positive("--force-tolerance", criteria.force_tolerance);
+  require_positive("--torque-tolerance", criteria.torque_tolerance);
+  require_positive("--kinetic-tolerance", criteria.kinetic_tolerance);
+  require_positive("--pressure-tolerance", criteria.pressure_tolerance);
+  require_non_negative("--force-threshold", criteria.force_bearing_threshold);
+  if (criteria.rattler_min_contacts < 1)
+    throw InputError("--rattler-min-contacts", fmt::format("must be at least 1 (got {})", criteria.rattler_min_contacts));
+  if (control_interval < 1) throw InputError("--control-interval", "must be at least 1");
+  if (check_interval < control_interval || check_interval % control_interval != 0)
+    throw InputError("--check-interval", fmt::format("must be a multiple of the control interval ({})", control_interval));
+  if (max_steps < 1) throw InputError("--max-steps", "must be at least 1");
+}
+
+std::string PackProtocolSettings::fingerprint() const {
+  const Material& m = engine.material;
+  std::string f = fmt::format(
+      "E {:.17g} nu {:.17g} rho {:.17g} mu {:.17g} e {:.17g} alpha {:.17g} gt {:.17g} skin {:.17g} overlap {:.17g} "
+      "compression_only {} I {:.17g} gain {:.17g} gamma_b {:.17g} ftol {:.17g} ttol {:.17g} ktol {:.17g} ptol {:.17g} "
+      "eps {:.17g} m {} control {} check {} max {} pressures",
+      m.youngs_modulus, m.poisson_ratio, m.density, engine.friction, engine.restitution,
+      engine.damping_coefficient.value_or(-1.0), engine.tangential_damping_factor.value_or(-1.0),
+      engine.skin.value_or(-1.0), engine.max_overlap_fraction, compression_only, inertial_number, controller_gain,
+      background_damping.value_or(-1.0), criteria.force_tolerance, criteria.torque_tolerance,
+      criteria.kinetic_tolerance, criteria.pressure_tolerance, criteria.force_bearing_threshold,
+      criteria.rattler_min_contacts, control_interval, check_interval, max_steps);
+  for (double p : pressures) f += fmt::format(" {:.17g}", p);
+  return f;
+}
+
+template <int D>
+PackProtocol<D>::PackProtocol(const PackProtocolSettings& s, Engine<D> engine)
+    : settings_(s), engine_(std::move(engine)) {
+  const auto& r = engine_.particles().radius;
+  r_min_ = *std::min_element(r.begin(), r.end());
+  r_max_ = *std::max_element(r.begin(), r.end());
+  double sum = 0.0;
+  for (double x : r) sum += x;
+  mean_diameter_ = 2.0 * sum / static_cast<double>(r.size());
+  controller_.gain = s.controller_gain;
+  controller_.allow_expansion = !s.compression_only;
+}
+
+template <int D>
+PackProtocol<D>::PackProtocol(const PackProtocolSettings& s, const GasState<D>& gas, double gas_max_overlap)
+    : PackProtocol(s, Engine<D>(engine_settings_for(s, 1.0), gas.box, gas.particles)) {
+  gas_max_overlap_ = gas_max_overlap;
+  settings_.validate();
+  time_at_start_ = engine_.time();
+  start_rung();
+  update_time_step();
+}
+
+template <int D>
+void PackProtocol<D>::start_rung() {
+  const double target = current_target();
+  const double density = settings_.engine.material.density;
+  const double target_stress = bulk_stress<D>(target, mean_diameter_);
+  controller_.target = target;
+  controller_.dead_band = 0.5 * settings_.criteria.pressure_tolerance;
+  controller_.max_strain_rate =
+      PressureController::strain_rate_bound(settings_.inertial_number, target_stress, density, mean_diameter_);
+  // Default damping: the inverse inertial time sqrt(p_t / rho) / d of the target pressure.
+  engine_.set_background_damping(
+      settings_.background_damping.value_or(std::sqrt(target_stress / density) / mean_diameter_));
+  stage_ = PackStage::compression;
+  steps_in_rung_ = 0;
+  max_inertial_number_ = 0.0;
+}
+
+template <int D>
+void PackProtocol<D>::update_time_step() {
+  const Particles<D>& p = engine_.particles();
+  double speed2 = 0.0;
+  for (const auto& v : p.velocity) speed2 = std::fmax(speed2, dot(v, v));
+  double overlap = 0.0;
+  for (const auto& slot : engine_.slots()) overlap = std::fmax(overlap, slot.overlap);
+  double edot = 0.0;
+  for (int k = 0; k < D; ++k) edot = std::fmax(edot, std::fabs(engine_.box().strain_rate()[k]));
+  const double approach = 2.0 * std::sqrt(speed2) + edot * 2.0 * r_max_;
+  engine_.set_time_step(advise_time_step(settings_.engine.material, r_min_, approach, overlap).time_step);
+}
+
+template <int D>
+bool PackProtocol<D>::advance() {
+  if (finished()) return false;
+  const double target = current_target();
+  const double pressure = stress(engine_).contact_pressure();
+  last_pressure_ = pressure;
+  const double edot = controller_.strain_rate(pressure);
+  engine_.box().set_isotropic_strain_rate(edot);
+  if (pressure >= 0.5 * target)
+    max_inertial_number_ = std::fmax(
+        max_inertial_number_, inertial_number(edot, mean_diameter_, settings_.engine.material.density,
+                                              bulk_stress<D>(pressure, mean_diameter_)));
+  if (std::fabs(controller_.relative_error(pressure)) < settings_.criteria.pressure_tolerance)
+    stage_ = PackStage::relaxation;
+  update_time_step();
+  engine_.run(settings_.control_interval);
+  steps_ += settings_.control_interval;
+  steps_in_rung_ += settings_.control_interval;
+  // Static only in a box at rest (inside the controller's dead band).
+  if (steps_in_rung_ % settings_.check_interval != 0 || stage_ != PackStage::relaxation || edot != 0.0) return false;
+
+  const StaticState state = measure_static_state(engine_, settings_.criteria, target);
+  if (!state.satisfies(settings_.criteria)) return false;
+  RungResult r;
+  r.target_pressure = target;
+  r.state = state;
+  r.steps = steps_;
+  r.simulated_time = engine_.time() - time_at_start_;
+  r.max_inertial_number = max_inertial_number_;
+  r.background_damping = engine_.settings().background_damping;
+  results_.push_back(r);
+  ++rung_;
+  if (rung_ == settings_.pressures.size()) {
+    stage_ = PackStage::done;
+    engine_.box().set_isotropic_strain_rate(0.0);
+  } else {
+    start_rung();
+  }
+  return true;
+}
+
+template <int D>
+PackProgress PackProtocol<D>::progress() const {
+  PackProgress g;
+  g.stage = stage_;
+  g.rung = rung_;
+  g.target_pressure = settings_.pressures[std::min(rung_, settings_.pressures.size() - 1)];
+  g.pressure = last_pressure_;
+  g.phi = volume_fraction(engine_.particles(), engine_.box());
+  g.z_all = 2.0 * static_cast<double>(touching_pairs(engine_)) / static_cast<double>(engine_.particles().size());
+  const double elastic = elastic_energy(engine_).total();
+  g.kinetic_ratio = elastic > 0.0 ? kinetic_energy(engine_.particles()).total() / elastic : 0.0;
+  g.time_step = engine_.time_step();
+  g.strain_rate = engine_.box().strain_rate()[0];
+  g.steps = steps_;
+  return g;
+}
+
+template <int D>
+std::string PackProtocol<D>::checkpoint() const {
+  io::BinaryWriter out;
+  out.put_string(kCheckpointMagic);
+  out.put<std::int32_t>(D);
+  out.put_string(settings_.fingerprint());
+  engine_.save_state(out);
+  out.put(stage_);
+  out.put<std::uint64_t>(rung_);
+  out.put(steps_);
+  out.put(steps_in_rung_);
+  out.put(time_at_start_);
+  out.put(max_inertial_number_);
+  out.put(last_pressure_);
+  out.put(gas_max_overlap_);
+  out.put_vector(results_);
+  return out.bytes();
+}
+
+template <int D>
+PackProtocol<D> PackProtocol<D>::resume(const PackProtocolSettings& s, const std::string& bytes) {
+  s.validate();
+  try {
+    io::BinaryReader in(bytes);
+    if (in.get_string() != kCheckpointMagic) throw InputError("--resume", "not a granjam pack checkpoint");
+    const auto dim = in.get<std::int32_t>();
+    if (dim != D) throw InputError("--resume", fmt::format("the checkpoint is a {}D packing, not {}D", dim, D));
+    if (in.get_string() != s.fingerprint())
+      throw InputError("--resume", "the checkpoint was written with other settings; resume with the same options");
+    PackProtocol<D> p(s, Engine<D>::from_state(engine_settings_for(s, 1.0), in));
+    in.get(p.stage_);
+    p.rung_ = in.get<std::uint64_t>();
+    in.get(p.steps_);
+    in.get(p.steps_in_rung_);
+    in.get(p.time_at_start_);
+    in.get(p.max_inertial_number_);
+    in.get(p.last_pressure_);
+    in.get(p.gas_max_overlap_);
+    in.get_vector(p.results_);
+    if (!in.at_end() || p.rung_ > s.pressures.size()) throw std::runtime_error("trailing or inconsistent data");
+    if (p.stage_ != PackStage::done) {
+      // The controller's target and bound follow from the rung; the engine kept its damping.
+      const PackStage stage = p.stage_;
+      const std::uint64_t in_rung = p.steps_in_rung_;
+      const double max_i = p.max_inertial_number_;
+      const double damping = p.engine_.settings().background_damping;
+      p.start_rung();
+      p.engine_.set_background_damping(damping);
+      p.stage_ = stage;
+      p.steps_in_rung_ = in_rung;
+      p.max_inertial_number_ = max_i;
+    }
+    return p;
+  } catch (const std::runtime_error& e) {
+    if (dynamic_cast<const InputError*>(&e)) throw;
+    throw InputError("--resume", fmt::format("the checkpoint is damaged: {}", e.what()));
+  }
+}
+
+template class PackProtocol<2>;
+template class PackProtocol<3>;
+
+}  // namespace granjam

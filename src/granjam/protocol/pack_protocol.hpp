@@ -1,0 +1,113 @@
+// The packing protocol of granjam pack (docs/protocol.md): a frictionless gas at phi_i,
+// compressed with friction by the pressure controller to each target pressure of a ladder
+// (one target for --pressure, several for --jamming), relaxed at each to static equilibrium.
+// The protocol advances one control interval at a time, so that the caller can report
+// progress, write checkpoints and write the packings of the ladder between intervals.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granjam/dynamics/engine.hpp"
+#include "granjam/protocol/pressure_controller.hpp"
+#include "granjam/protocol/static_criteria.hpp"
+#include "granjam/setup/random_gas.hpp"
+
+namespace granjam {
+
+struct PackProtocolSettings {
+  EngineSettings engine;                ///< material, mu, restitution (time step and damping are set by the protocol)
+  std::vector<double> pressures;        ///< the ladder, increasing [Pa; N/m in 2D]
+  bool compression_only = false;        ///< --jamming: the box never expands
+  double inertial_number = 1e-4;        ///< I_max at the target pressure
+  double controller_gain = 1.0;         ///< g of pressure_controller.hpp
+  /// gamma_b [1/s]; default sqrt(p_t / rho) / d, the inverse inertial time at the target.
+  std::optional<double> background_damping;
+  StaticCriteria criteria;
+  std::uint64_t control_interval = 50;  ///< steps between controller and time-step updates
+  std::uint64_t check_interval = 1000;  ///< steps between checks of the static criteria
+  std::uint64_t max_steps = 200000000;  ///< cap on all steps after the gas
+
+  /// Throws InputError naming the option (pressures, tolerances, intervals).
+  void validate() const;
+  /// Every setting at full precision: a checkpoint resumes only under identical settings.
+  std::string fingerprint() const;
+};
+
+/// One static packing of the ladder.
+struct RungResult {
+  double target_pressure = 0.0;
+  StaticState state;
+  std::uint64_t steps = 0;             ///< protocol steps (after the gas) when it was reached
+  double simulated_time = 0.0;         ///< [s] after the gas
+  double max_inertial_number = 0.0;    ///< largest I at the current pressure while p >= p_t / 2
+  double background_damping = 0.0;
+};
+
+enum class PackStage : std::uint8_t { compression = 0, relaxation = 1, done = 2 };
+
+/// What a progress report shows.
+struct PackProgress {
+  PackStage stage = PackStage::compression;
+  std::size_t rung = 0;
+  double target_pressure = 0.0;
+  double pressure = 0.0;
+  double phi = 0.0;
+  double z_all = 0.0;
+  double kinetic_ratio = 0.0;   ///< kinetic energy over elastic energy (all grains)
+  double time_step = 0.0;
+  double strain_rate = 0.0;
+  std::uint64_t steps = 0;
+};
+
+template <int D>
+class PackProtocol {
+ public:
+  /// Starts from a gas at rest; `gas_max_overlap` (of frictionless_gas's report, over R_min)
+  /// is kept for the output.
+  PackProtocol(const PackProtocolSettings& s, const GasState<D>& gas, double gas_max_overlap = 0.0);
+  /// Continues a checkpoint written by checkpoint(); throws InputError("--resume") when it was
+  /// written under other settings or is not a checkpoint of this dimension.
+  static PackProtocol resume(const PackProtocolSettings& s, const std::string& checkpoint_bytes);
+
+  bool finished() const { return stage_ == PackStage::done; }
+  /// One control interval; returns true when it completed a rung (then last_result() is new).
+  bool advance();
+  /// The whole state as bytes (engine, controller, stage, results so far).
+  std::string checkpoint() const;
+
+  const Engine<D>& engine() const { return engine_; }
+  const std::vector<RungResult>& results() const { return results_; }
+  const RungResult& last_result() const { return results_.back(); }
+  PackProgress progress() const;
+  std::uint64_t steps() const { return steps_; }
+  double gas_max_overlap() const { return gas_max_overlap_; }
+  bool step_cap_reached() const { return steps_ >= settings_.max_steps; }
+
+ private:
+  PackProtocol(const PackProtocolSettings& s, Engine<D> engine);
+  void start_rung();
+  void update_time_step();
+  double current_target() const { return settings_.pressures[rung_]; }
+
+  PackProtocolSettings settings_;
+  Engine<D> engine_;
+  PressureController controller_;
+  PackStage stage_ = PackStage::compression;
+  std::size_t rung_ = 0;
+  std::uint64_t steps_ = 0;          ///< steps after the gas
+  std::uint64_t steps_in_rung_ = 0;
+  double time_at_start_ = 0.0;       ///< engine time when the protocol began
+  double max_inertial_number_ = 0.0;
+  double last_pressure_ = 0.0;
+  double gas_max_overlap_ = 0.0;
+  double r_min_ = 0.0, r_max_ = 0.0, mean_diameter_ = 0.0;
+  std::vector<RungResult> results_;
+};
+
+extern template class PackProtocol<2>;
+extern template class PackProtocol<3>;
+
+}  // namespace granjam

@@ -1,0 +1,268 @@
+// The packing protocol (protocol/pack_protocol.hpp, docs/protocol.md) at small N, checked on
+// the packing file it writes with computations of the test's own, independent of the code
+// that produced the packing: brute-force overlaps from positions and radii, the Hertz law of
+// each overlap, the Coulomb bound, per-grain force and torque sums; the isostatic count of
+// frictionless packings near jamming; and a resume from a checkpoint that gives the same bits.
+#include <gtest/gtest.h>
+
+#include "support/dimensions.hpp"
+#include "support/temp_dir.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <utility>
+
+#include "granjam/analysis/contact_network.hpp"
+#include "granjam/contact/hertz_mindlin.hpp"
+#include "granjam/contact/restitution_map.hpp"
+#include "granjam/io/packing_file.hpp"
+#include "granjam/protocol/frictionless_gas.hpp"
+#include "granjam/protocol/pack_protocol.hpp"
+#include "granjam/util/errors.hpp"
+
+namespace granjam {
+namespace {
+
+constexpr double kRadius = kDefaultRadius;
+
+template <int D>
+GasState<D> small_gas(std::size_t n, std::uint64_t seed, double phi = D == 3 ? 0.55 : 0.75) {
+  GasReport report;
+  GasState<D> gas = frictionless_gas<D>(std::vector<double>(n, kRadius), Material::glass(), phi, seed, report);
+  EXPECT_TRUE(report.overlaps_removed);
+  return gas;
+}
+
+/// Target pressure p_hat E* (times d in 2D, where pressures are forces per length).
+template <int D>
+double reduced_pressure(double p_hat) {
+  const Material m = Material::glass();
+  return p_hat * effective_moduli(m, m).youngs * (D == 2 ? 2.0 * kRadius : 1.0);
+}
+
+template <int D>
+PackProtocolSettings settings(double mu, double p_hat) {
+  PackProtocolSettings s;
+  s.engine.material = Material::glass();
+  s.engine.friction = mu;
+  s.pressures = {reduced_pressure<D>(p_hat)};
+  s.inertial_number = 1e-3;  // ten times the default: seconds per packing at this size
+  s.criteria.rattler_min_contacts = analysis::default_rattler_min_contacts(D, mu);
+  return s;
+}
+
+template <int D>
+PackProtocol<D> run_to_end(PackProtocol<D> p) {
+  while (!p.finished()) {
+    EXPECT_FALSE(p.step_cap_reached());
+    if (p.step_cap_reached()) break;
+    p.advance();
+  }
+  return p;
+}
+
+/// Written and read back, as a user would see it.
+template <int D>
+io::Packing<D> through_file(const Engine<D>& e) {
+  testing_support::TempDir dir;
+  const std::string path = (dir.path() / "pack.h5").string();
+  io::write_packing<D>(path, io::Packing<D>{e.box(), e.particles(), io::contacts_from_engine(e), {}});
+  return io::read_packing<D>(path);
+}
+
+template <typename T>
+class pack_protocol : public ::testing::Test {};
+TYPED_TEST_SUITE(pack_protocol, testing_support::Dimensions, testing_support::DimensionName);
+
+TYPED_TEST(pack_protocol, gas_is_at_rest_without_overlaps_at_phi_init) {
+  constexpr int D = TypeParam::value;
+  const double phi = D == 3 ? 0.55 : 0.75;
+  const GasState<D> gas = small_gas<D>(300, 3, phi);
+  double grains = 0.0;
+  for (double r : gas.particles.radius) grains += grain_volume<D>(r);
+  EXPECT_NEAR(grains / gas.box.volume(), phi, 1e-12);
+  const auto& x = gas.particles.position;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    EXPECT_EQ(norm(gas.particles.velocity[i]), 0.0);
+    for (std::size_t j = i + 1; j < x.size(); ++j) {
+      const Vec<D> d = gas.box.minimum_image(x[j] - x[i]);
+      ASSERT_GT(norm(d), 2.0 * kRadius * (1.0 - kGasOverlapTolerance));
+    }
+  }
+}
+
+TYPED_TEST(pack_protocol, frictional_packing_in_the_file_is_static_and_obeys_the_contact_law) {
+  constexpr int D = TypeParam::value;
+  const double mu = 0.3;
+  const PackProtocolSettings s = settings<D>(mu, 1e-5);
+  const PackProtocol<D> p = run_to_end(PackProtocol<D>(s, small_gas<D>(300, 11)));
+  ASSERT_TRUE(p.finished());
+  const io::Packing<D> f = through_file(p.engine());
+  const std::size_t n = f.particles.size();
+  const Material m = Material::glass();
+  const EffectiveModuli moduli = effective_moduli(m, m);
+
+  // Every listed contact overlaps and every overlapping pair is listed (brute force).
+  std::map<std::pair<std::uint32_t, std::uint32_t>, std::size_t> listed;
+  for (std::size_t c = 0; c < f.contacts.size(); ++c) listed[{f.contacts.pairs[c][0], f.contacts.pairs[c][1]}] = c;
+  std::size_t overlapping = 0;
+  std::vector<double> hertz_forces(f.contacts.size());
+  for (std::uint32_t i = 0; i < n; ++i)
+    for (std::uint32_t j = i + 1; j < n; ++j) {
+      const Vec<D> d = f.box.minimum_image(f.particles.position[j] - f.particles.position[i]);
+      const double overlap = f.particles.radius[i] + f.particles.radius[j] - norm(d);
+      const auto it = listed.find({i, j});
+      if (overlap > 0.0) {
+        ++overlapping;
+        ASSERT_NE(it, listed.end()) << "overlapping pair " << i << ", " << j << " not listed";
+        // F_n is the Hertz force of the overlap plus the Tsuji damping of the normal speed
+        // (models.md M1-M3); the damping part is negligible between grains at rest.
+        const double hertz = hertz_normal_force(moduli.youngs, 0.5 * kRadius, overlap);
+        const Vec<D> normal = (1.0 / norm(d)) * d;
+        const double normal_speed = dot(f.particles.velocity[j] - f.particles.velocity[i], normal);
+        const double stiffness = 4.0 / 3.0 * moduli.youngs * std::sqrt(0.5 * kRadius * overlap);
+        const double damped = std::fmax(
+            0.0, hertz - damping_from_restitution(0.5) * std::sqrt(0.5 * f.particles.mass[i] * stiffness) * normal_speed);
+        hertz_forces[it->second] = hertz;
+        // The file's velocities are half a kick later than those of the force evaluation.
+        EXPECT_NEAR(f.contacts.normal_force[it->second], damped, 1e-3 * hertz);
+        // Coulomb.
+        EXPECT_LE(norm(f.contacts.tangential_force[it->second]), mu * f.contacts.normal_force[it->second] * (1 + 1e-12));
+      } else {
+        EXPECT_EQ(it, listed.end()) << "listed pair " << i << ", " << j << " does not overlap";
+      }
+    }
+  EXPECT_EQ(overlapping, f.contacts.size());
+
+  // Force and torque balance on every non-rattler, summed here from the file's forces.
+  const analysis::RattlerAnalysis r =
+      analysis::remove_rattlers(n, f.contacts.pairs, f.contacts.normal_force, s.criteria.force_bearing_threshold,
+                                s.criteria.rattler_min_contacts);
+  std::vector<Vec<D>> force(n);
+  std::vector<Angular<D>> torque(n);
+  double mean_fn = 0.0;
+  std::size_t backbone = 0;
+  for (std::size_t c = 0; c < f.contacts.size(); ++c) {
+    const auto [i, j] = f.contacts.pairs[c];
+    const Vec<D> d = f.box.minimum_image(f.particles.position[j] - f.particles.position[i]);
+    const double dist = norm(d);
+    const Vec<D> normal = (1.0 / dist) * d;
+    const double overlap = f.particles.radius[i] + f.particles.radius[j] - dist;
+    const Vec<D> on_i = f.contacts.tangential_force[c] - f.contacts.normal_force[c] * normal;
+    force[i] += on_i;
+    force[j] -= on_i;
+    const Angular<D> arm_cross = cross(normal, f.contacts.tangential_force[c]);
+    torque[i] += (f.particles.radius[i] - 0.5 * overlap) * arm_cross;
+    torque[j] += (f.particles.radius[j] - 0.5 * overlap) * arm_cross;
+    if (r.in_backbone[c]) {
+      mean_fn += f.contacts.normal_force[c];
+      ++backbone;
+    }
+  }
+  ASSERT_GT(backbone, n);
+  mean_fn /= static_cast<double>(backbone);
+  // Between grains of the backbone, at rest: the Hertz force itself, to the precision of force
+  // balance (a fraction of <F_n>).
+  for (std::size_t c = 0; c < f.contacts.size(); ++c)
+    if (r.in_backbone[c]) EXPECT_NEAR(f.contacts.normal_force[c], hertz_forces[c], s.criteria.force_tolerance * mean_fn);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (r.rattler[i]) continue;
+    EXPECT_LT(norm(force[i]), s.criteria.force_tolerance * mean_fn) << "grain " << i;
+    EXPECT_LT(std::sqrt(angular_dot(torque[i], torque[i])), s.criteria.torque_tolerance * mean_fn * kRadius)
+        << "grain " << i;
+  }
+  // The reported state is the one in the file, and it met the criteria.
+  const StaticState& st = p.last_result().state;
+  EXPECT_TRUE(st.satisfies(s.criteria));
+  EXPECT_EQ(st.contacts, f.contacts.size());
+  EXPECT_NEAR(st.pressure, s.pressures[0], s.criteria.pressure_tolerance * s.pressures[0]);
+}
+
+TYPED_TEST(pack_protocol, frictionless_packing_near_jamming_is_isostatic) {
+  constexpr int D = TypeParam::value;
+  // A bidisperse 2D packing: monodisperse disks crystallise, and a crystal is not isostatic.
+  GasState<D> gas;
+  if constexpr (D == 2) {
+    std::vector<double> radii(300, kRadius);
+    for (std::size_t i = 0; i < 150; ++i) radii[i] = 1.4 * kRadius;
+    GasReport report;
+    gas = frictionless_gas<D>(radii, Material::glass(), 0.75, 5, report);
+  } else {
+    gas = small_gas<D>(300, 5);
+  }
+  const PackProtocolSettings s = settings<D>(0.0, 1e-6);
+  const PackProtocol<D> p = run_to_end(PackProtocol<D>(s, gas));
+  ASSERT_TRUE(p.finished());
+  const StaticState& st = p.last_result().state;
+  // Rigidity needs at least D (N' - 1) + 1 contacts among the N' non-rattlers; near jamming
+  // there are hardly more: z = 2D up to a fraction of a contact per grain.
+  const double non_rattlers = (1.0 - st.rattler_fraction) * 300.0;
+  EXPECT_GE(st.z, 2.0 * (D * (non_rattlers - 1.0) + 1.0) / non_rattlers - 1e-12);
+  EXPECT_LT(st.z, 2.0 * D + 0.25);
+}
+
+TYPED_TEST(pack_protocol, resumed_checkpoint_ends_with_the_same_bits) {
+  constexpr int D = TypeParam::value;
+  const PackProtocolSettings s = settings<D>(0.5, 1e-5);
+  const GasState<D> gas = small_gas<D>(300, 21);
+  const PackProtocol<D> whole = run_to_end(PackProtocol<D>(s, gas));
+
+  PackProtocol<D> first(s, gas);
+  for (int k = 0; k < 150 && !first.finished(); ++k) first.advance();
+  ASSERT_FALSE(first.finished());
+  const std::string bytes = first.checkpoint();
+  const PackProtocol<D> resumed = run_to_end(PackProtocol<D>::resume(s, bytes));
+
+  ASSERT_EQ(resumed.steps(), whole.steps());
+  const auto& a = whole.engine().particles();
+  const auto& b = resumed.engine().particles();
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), a.size() * sizeof(Vec<D>)), 0);
+  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), a.size() * sizeof(Vec<D>)), 0);
+  EXPECT_EQ(std::memcmp(a.angular_velocity.data(), b.angular_velocity.data(), a.size() * sizeof(Angular<D>)), 0);
+  EXPECT_EQ(whole.engine().box().lengths(), resumed.engine().box().lengths());
+  EXPECT_EQ(whole.last_result().state.z, resumed.last_result().state.z);
+}
+
+TEST(pack_protocol_resume, other_settings_or_damaged_bytes_are_rejected) {
+  const PackProtocolSettings s = settings<3>(0.3, 1e-5);
+  PackProtocol<3> p(s, small_gas<3>(200, 2));
+  p.advance();
+  const std::string bytes = p.checkpoint();
+  PackProtocolSettings other = s;
+  other.engine.friction = 0.5;
+  EXPECT_THROW((void)PackProtocol<3>::resume(other, bytes), InputError);
+  EXPECT_THROW((void)PackProtocol<3>::resume(s, bytes.substr(0, bytes.size() / 2)), InputError);
+  EXPECT_THROW((void)PackProtocol<2>::resume(s, bytes), InputError);
+}
+
+TEST(pack_protocol_settings, bad_values_name_their_option) {
+  auto expect_option = [](PackProtocolSettings s, const std::string& option) {
+    try {
+      s.validate();
+      ADD_FAILURE() << "no error for " << option;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.parameter(), option);
+    }
+  };
+  PackProtocolSettings s = settings<3>(0.3, 1e-5);
+  PackProtocolSettings bad = s;
+  bad.pressures = {-1.0};
+  expect_option(bad, "--pressure");
+  bad = s;
+  bad.pressures = {2e5, 1e5};
+  expect_option(bad, "--pressure");
+  bad = s;
+  bad.inertial_number = 0.0;
+  expect_option(bad, "--inertial-number");
+  bad = s;
+  bad.check_interval = 75;
+  expect_option(bad, "--check-interval");
+  bad = s;
+  bad.engine.friction = -1.0;
+  expect_option(bad, "--mu");
+}
+
+}  // namespace
+}  // namespace granjam
