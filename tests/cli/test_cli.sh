@@ -157,6 +157,63 @@ expect_error 2 "--sliding-tolerance" info "$cache/s.h5" --sliding-tolerance 1e-3
 expect_error 2 "--mu" info "$cache/s.h5" --mu -1
 rm -rf "$cache"
 
+# pack: bad input is refused before any work, naming the option.
+work=$(mktemp -d)
+expect_error 2 "--phi-init" pack --n 300 --pressure 1e5 --phi-init 0.8 -o "$work/p.h5"
+expect_error 2 "--phi-init" pack --dim 2 --n 300 --pressure 1 --phi-init 0.95 -o "$work/p.h5"
+expect_error 2 "--phi-init" pack --n 300 --pressure 1e5 --phi-init 0 -o "$work/p.h5"
+expect_error 2 "--pressure" pack --n 300 --pressure -5 -o "$work/p.h5"
+expect_error 2 "--pressure" pack --n 300 --pressure 0 -o "$work/p.h5"
+expect_error 2 "--pressure" pack --n 300 -o "$work/p.h5"
+expect_error 2 "--jamming" pack --n 300 --pressure 1e5 --jamming -o "$work/p.h5"
+expect_error 2 "--pressure" pack --n 300 --jamming --ladder 2e5,1e5 -o "$work/p.h5"
+expect_error 2 "--n" pack --n 10 --pressure 1e5 -o "$work/p.h5"
+expect_error 2 "--output" pack --n 300 --pressure 1e5 -o /nonexistent/dir/p.h5
+expect_error 2 "--resume" pack --n 300 --pressure 1e5 -o "$work/p.h5" --resume
+expect_error 2 "--size-ratio" pack --n 300 --pressure 1e5 --size-ratio 0.5 -o "$work/p.h5"
+expect_error 2 "--mu" pack --n 300 --pressure 1e5 --mu -0.1 -o "$work/p.h5"
+expect_error 2 "--check-interval" pack --n 300 --pressure 1e5 --check-interval 75 -o "$work/p.h5"
+if [ -n "$(ls "$work")" ]; then fail "pack with bad input left files: $(ls "$work")"; else passed=$((passed + 1)); fi
+
+# pack: a run killed with SIGKILL after a checkpoint, resumed (on another thread count), writes
+# the same bytes as an uninterrupted run; the summary JSON parses; info reads the result.
+pack_args=(pack --n 800 --mu 0.3 --pressure 5e5 --inertial-number 1e-3 --quiet --seed 4)
+if OMP_NUM_THREADS=1 "$granjam" "${pack_args[@]}" -o "$work/whole.h5" --json >"$out" 2>"$err" &&
+  "$python" -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+r = d["ladder"][0]
+assert d["protocol"] == "pressure" and len(d["ladder"]) == 1, d
+assert abs(r["pressure"] - 5e5) < 0.01 * 5e5 and r["force_residual"] < 1e-4 and r["kinetic_ratio"] < 1e-12, r
+assert 0.5 < r["phi"] < 0.66 and 3.5 < r["z"] < 6.5, r
+' "$out" && "$granjam" info "$work/whole.h5" --json >"$out" 2>>"$err"; then
+  passed=$((passed + 1))
+else
+  fail "pack --json: $(cat "$err") $(head -c 300 "$out")"
+fi
+OMP_NUM_THREADS=1 "$granjam" "${pack_args[@]}" -o "$work/killed.h5" --checkpoint-every 0.05 2>"$err" &
+pid=$!
+for _ in $(seq 200); do
+  [ -s "$work/killed.h5.checkpoint" ] && break
+  sleep 0.1
+done
+sleep 0.3
+kill -9 "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+if [ -e "$work/killed.h5" ]; then
+  fail "pack finished before it could be killed (or left an output when killed)"
+elif ! OMP_NUM_THREADS=2 "$granjam" "${pack_args[@]}" -o "$work/killed.h5" --checkpoint-every 0.05 --resume 2>"$err"; then
+  fail "pack --resume: $(cat "$err")"
+elif ! cmp -s "$work/whole.h5" "$work/killed.h5"; then
+  fail "pack --resume after SIGKILL wrote other bytes than an uninterrupted run"
+elif [ -e "$work/killed.h5.checkpoint" ]; then
+  fail "pack left its checkpoint after finishing"
+else
+  passed=$((passed + 1))
+fi
+expect_error 2 "--resume" pack --n 800 --mu 0.5 --pressure 5e5 --quiet -o "$work/other.h5" --checkpoint "$work/whole.h5" --resume
+rm -rf "$work"
+
 # The same seed gives the same bits; another thread count too.
 a=$("$granjam" simulate --n 400 --steps 300 --json --quiet --threads 1 | grep -v -E 'wall_seconds|per_second')
 b=$("$granjam" simulate --n 400 --steps 300 --json --quiet --threads 2 | grep -v -E 'wall_seconds|per_second')
