@@ -19,12 +19,7 @@ anchors=${GRANJAM_ANCHORS:-$here/../shared/anchors/lammps}
 granjam=${GRANJAM:-$here/build/granjam}
 python=/usr/bin/python3
 
-if ! command -v lmp >/dev/null 2>&1; then
-  echo "compare_lammps: installing Debian's lammps" >&2
-  SUDO=""
-  [ "$(id -u)" -eq 0 ] || SUDO=sudo
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq lammps >/dev/null
-fi
+source "$here/bench/ensure_lammps.sh"
 [ -x "$granjam" ] || bash "$here/scripts/build.sh" >&2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

@@ -39,6 +39,8 @@ struct PackOptions {
   GrainSizes sizes;
   double mu = 0.3;
   double restitution = 0.5;
+  std::optional<double> damping_coefficient;
+  std::optional<double> skin;
   std::optional<double> phi_init;
   std::uint64_t seed = 1;
   std::optional<double> pressure;
@@ -86,6 +88,8 @@ PackProtocolSettings validated_settings(const PackOptions& o, const Material& m)
   s.engine.material = m;
   s.engine.friction = o.mu;
   s.engine.restitution = o.restitution;
+  s.engine.damping_coefficient = o.damping_coefficient;
+  s.engine.skin = o.skin;
   if (o.pressure) {
     require_positive("--pressure", *o.pressure);
     s.pressures = {*o.pressure};
@@ -384,6 +388,9 @@ void register_pack(CLI::App& app) {
   cmd->add_option("--polydispersity", o->sizes.polydispersity, "radii uniform in [R(1-w), R(1+w)]");
   add_friction_option(*cmd, o->mu, "friction coefficient during compression (default 0.3)");
   cmd->add_option("--restitution", o->restitution, "coefficient of restitution e, in (0, 1]")->capture_default_str();
+  cmd->add_option("--damping-coefficient", o->damping_coefficient,
+                  "Tsuji damping coefficient alpha instead of --restitution (to match another code)");
+  cmd->add_option("--skin", o->skin, "Verlet skin [m] (default 0.2 R_max)");
   cmd->add_option("--phi-init", o->phi_init, "volume fraction of the frictionless gas (default 0.55 in 3D, 0.75 in 2D)");
   cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
   cmd->add_option("--pressure", o->pressure, "target pressure [Pa; N/m in 2D]");

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Time to a static packing, side by side with LAMMPS (docs/benchmarks.md, "Protocol").
+#
+#   bash bench/compare_protocol.sh [SEEDS] [THREADS]     e.g.  bash bench/compare_protocol.sh "777 778 779" "1 2"
+#
+# LAMMPS (Debian's lammps, one rank) runs ../shared/anchors/lammps/protocol.in: N = 2000 glass
+# spheres, frictionless gas at phi 0.3, mu = 0.3 compression by fix press/berendsen to 1 MPa with
+# background damping (fix viscous 6.5e-5) once the pressure is reached, stopped at |P - Pt| < 1 %
+# and translational KE per grain < 1e-8 of the Hertz elastic energy per grain. granjam pack runs
+# the same target from a gas at phi 0.3 with matched physics (E = 70 GPa, nu = 0.2, mu = 0.3,
+# Tsuji alpha 0.3407 = LAMMPS's coefficient for e = 0.5, skin 1e-5 m) and the same compression:
+# Berendsen's rate edot = (Pt - P) / (3 B Pdamp) is granjam's proportional controller with
+# edot_max = Pt / (3 B Pdamp), i.e. an inertial-number bound I = sqrt(rho Pt) d / (3 B Pdamp)
+# = 8.33e-4 at B = 1e8 Pa, Pdamp = 2e-5 s. granjam's stopping rule is stricter: force and
+# torque balance to 1e-4, KE (translation and rotation) < 1e-12, pressure within 1 %.
+# Prints, per seed, wall time, steps, phi and z_all of both, and the medians and wall-time ratio.
+set -euo pipefail
+seeds=${1:-"777 778 779"}
+threads=${2:-"1 2"}
+here=$(cd "$(dirname "$0")/.." && pwd)
+anchors=${GRANJAM_ANCHORS:-$here/../shared/anchors/lammps}
+granjam=${GRANJAM:-$here/build/granjam}
+python=/usr/bin/python3
+source "$here/bench/ensure_lammps.sh"
+[ -x "$granjam" ] || bash "$here/scripts/build.sh" >&2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
+for seed in $seeds; do
+  start=$(date +%s.%N)
+  (cd "$work" && lmp -in "$anchors/protocol.in" -var N 2000 -var seed "$seed" -var visc 6.5e-5 \
+    -var out "$work/lammps_$seed.data" -log "$work/lammps_$seed.log" -screen none)
+  end=$(date +%s.%N)
+  echo "$start $end" >"$work/lammps_$seed.time"
+  for t in $threads; do
+    OMP_NUM_THREADS=$t "$granjam" pack --n 2000 --mu 0.3 --phi-init 0.3 --pressure 1e6 --seed "$seed" \
+      --youngs-modulus 70e9 --poisson 0.2 --density 2500 --damping-coefficient 0.340740625 --skin 1e-5 \
+      --inertial-number 8.33e-4 --threads "$t" --quiet --json -o "$work/granjam_${seed}_$t.h5" >"$work/granjam_${seed}_$t.json"
+  done
+done
+"$python" - "$work" "$seeds" "$threads" <<'PY'
+import json, re, statistics, sys
+work, seeds, threads = sys.argv[1], sys.argv[2].split(), sys.argv[3].split()
+rows = {"lammps": []}
+for t in threads:
+    rows[f"granjam, {t} thread{'s' if t != '1' else ''}"] = []
+for seed in seeds:
+    log = open(f"{work}/lammps_{seed}.log").read()
+    done = re.search(r"PROTOCOL_DONE step (\d+) phi (\S+) z (\S+)", log)
+    if not done:
+        sys.exit(f"compare_protocol: LAMMPS did not finish for seed {seed} (see {work}/lammps_{seed}.log)")
+    start, end = map(float, open(f"{work}/lammps_{seed}.time").read().split())
+    rows["lammps"].append((end - start, int(done.group(1)), float(done.group(2)), float(done.group(3))))
+    for t in threads:
+        d = json.load(open(f"{work}/granjam_{seed}_{t}.json"))
+        r = d["ladder"][0]
+        rows[f"granjam, {t} thread{'s' if t != '1' else ''}"].append((d["wall_seconds"], d["steps"], r["phi"], r["z_all"]))
+print(f"{'code':<20} {'seed':>6} {'wall s':>8} {'steps':>9} {'phi':>8} {'z_all':>7}")
+for name, rs in rows.items():
+    for seed, (w, s, phi, z) in zip(seeds, rs):
+        print(f"{name:<20} {seed:>6} {w:8.1f} {s:9d} {phi:8.4f} {z:7.3f}")
+med = {name: [statistics.median(c) for c in zip(*rs)] for name, rs in rows.items()}
+print("medians:")
+for name, (w, s, phi, z) in med.items():
+    ratio = med["lammps"][0] / w
+    print(f"{name:<20} {'':>6} {w:8.1f} {s:9.0f} {phi:8.4f} {z:7.3f}   {ratio:5.2f}x LAMMPS wall time"
+          f"   dphi {phi - med['lammps'][2]:+.4f}  dz_all {z - med['lammps'][3]:+.3f}")
+PY
