@@ -82,6 +82,8 @@ PackProtocolSettings validated_settings(const PackOptions& o, const Material& m)
   if (o.pressure && o.jamming) throw InputError("--jamming", "give either --pressure or --jamming, not both");
   if (!o.pressure && !o.jamming) throw InputError("--pressure", "give a target --pressure (Pa; N/m in 2D) or --jamming");
   if (!o.ladder.empty() && !o.jamming) throw InputError("--ladder", "needs --jamming");
+  if (o.jamming && o.ladder.size() == 1)
+    throw InputError("--ladder", "needs at least two pressures to extrapolate the jamming point");
   require_positive("--checkpoint-every", o.checkpoint_every);
 
   PackProtocolSettings s;

@@ -168,6 +168,8 @@ expect_error 2 "--pressure" pack --n 300 -o "$work/p.h5"
 expect_error 2 "--jamming" pack --n 300 --pressure 1e5 --jamming -o "$work/p.h5"
 expect_error 2 "--pressure" pack --n 300 --jamming --ladder 2e5,1e5 -o "$work/p.h5"
 expect_error 2 "--n" pack --n 10 --pressure 1e5 -o "$work/p.h5"
+expect_error 2 "--ladder" pack --n 300 --jamming --ladder 1e5 -o "$work/p.h5"
+expect_error 2 "--ladder" pack --n 300 --pressure 1e5 --ladder 1e4,1e5 -o "$work/p.h5"
 expect_error 2 "--output" pack --n 300 --pressure 1e5 -o /nonexistent/dir/p.h5
 expect_error 2 "--resume" pack --n 300 --pressure 1e5 -o "$work/p.h5" --resume
 expect_error 2 "--size-ratio" pack --n 300 --pressure 1e5 --size-ratio 0.5 -o "$work/p.h5"

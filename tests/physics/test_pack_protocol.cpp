@@ -164,8 +164,11 @@ TYPED_TEST(pack_protocol, frictional_packing_in_the_file_is_static_and_obeys_the
   mean_fn /= static_cast<double>(backbone);
   // Between grains of the backbone, at rest: the Hertz force itself, to the precision of force
   // balance (a fraction of <F_n>).
-  for (std::size_t c = 0; c < f.contacts.size(); ++c)
-    if (r.in_backbone[c]) EXPECT_NEAR(f.contacts.normal_force[c], hertz_forces[c], s.criteria.force_tolerance * mean_fn);
+  for (std::size_t c = 0; c < f.contacts.size(); ++c) {
+    if (r.in_backbone[c]) {
+      EXPECT_NEAR(f.contacts.normal_force[c], hertz_forces[c], s.criteria.force_tolerance * mean_fn);
+    }
+  }
   for (std::size_t i = 0; i < n; ++i) {
     if (r.rattler[i]) continue;
     EXPECT_LT(norm(force[i]), s.criteria.force_tolerance * mean_fn) << "grain " << i;

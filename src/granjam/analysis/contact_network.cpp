@@ -43,12 +43,9 @@ ContactNetwork<D> network_from_engine(const Engine<D>& e) {
     if (!(slot.overlap > 0.0)) continue;  // a listed pair that does not touch
     const auto i = static_cast<std::uint32_t>(nb.first(s));
     const auto j = static_cast<std::uint32_t>(nb.second(s));
-    const Vec<D> r = e.box().minimum_image(p.position[j] - p.position[i]);
-    const Vec<D> n = r * (1.0 / norm(r));
-    // The slot holds F on i = F_t - F_n n (engine.cpp), n the unit vector from i to j.
     net.pairs.push_back({i, j});
     net.normal_force.push_back(slot.normal_force);
-    net.tangential_force.push_back(slot.force_on_first + slot.normal_force * n);
+    net.tangential_force.push_back(slot_tangential_force(e, s));
     net.sliding.push_back(slot.sliding ? 1 : 0);
   }
   return net;

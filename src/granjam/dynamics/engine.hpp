@@ -143,6 +143,16 @@ class Engine {
   std::uint64_t neighbor_builds_ = 0;
 };
 
+/// Tangential force on the first grain of slot s of the last force evaluation: the slot holds
+/// F on i = F_t - F_n n, with n the unit vector from i to j (minimum image).
+template <int D>
+Vec<D> slot_tangential_force(const Engine<D>& e, std::size_t s) {
+  const auto& x = e.particles().position;
+  const Vec<D> r = e.box().minimum_image(x[e.neighbors().second(s)] - x[e.neighbors().first(s)]);
+  const ContactSlot<D>& slot = e.slots()[s];
+  return slot.force_on_first + slot.normal_force * (r * (1.0 / norm(r)));
+}
+
 extern template class Engine<2>;
 extern template class Engine<3>;
 

@@ -476,9 +476,7 @@ PackingContacts<D> contacts_from_engine(const Engine<D>& e) {
     if (!(slot.overlap > 0.0)) continue;
     const auto a = static_cast<std::size_t>(nb.first(s));
     const auto b = static_cast<std::size_t>(nb.second(s));
-    const Vec<D> r = e.box().minimum_image(p.position[b] - p.position[a]);
-    const Vec<D> unit = r * (1.0 / norm(r));
-    Vec<D> ft = slot.force_on_first + slot.normal_force * unit;
+    Vec<D> ft = slot_tangential_force(e, s);
     std::uint32_t i = row[a], j = row[b];
     if (i > j) {
       std::swap(i, j);
