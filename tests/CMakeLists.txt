@@ -38,3 +38,4 @@ granjam_test(test_jamming_extrapolation unit unit/test_jamming_extrapolation.cpp
 # Contact forces of mu = 0 packings from geometry alone (scripts/isostatic_forces.py, /usr/bin/python3 with numpy and h5py; about 40 s).
 add_test(NAME isostatic_forces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_isostatic_forces.sh $<TARGET_FILE:granjam>)
 set_tests_properties(isostatic_forces PROPERTIES LABELS physics SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
+granjam_test(test_pressure_controller unit unit/test_pressure_controller.cpp)

@@ -48,6 +48,7 @@ struct PackOptions {
   std::vector<double> ladder;
   double inertial_number = 1e-4;
   double gain = 1.0;
+  double floor = 0.1;
   std::optional<double> background_damping;
   StaticCriteria criteria;
   std::optional<int> rattler_min_contacts;
@@ -105,6 +106,7 @@ PackProtocolSettings validated_settings(const PackOptions& o, const Material& m)
   }
   s.inertial_number = o.inertial_number;
   s.controller_gain = o.gain;
+  s.controller_floor = o.floor;
   s.background_damping = o.background_damping;
   s.criteria = o.criteria;
   s.criteria.rattler_min_contacts = o.rattler_min_contacts.value_or(analysis::default_rattler_min_contacts(o.dim, o.mu));
@@ -150,6 +152,7 @@ io::PackingMetadata common_metadata(const PackOptions& o, const Material& m, con
                 {"polydispersity", o.sizes.polydispersity},
                 {"inertial_number_bound", s.inertial_number},
                 {"controller_gain", s.controller_gain},
+                {"controller_floor", s.controller_floor},
                 {"force_tolerance", s.criteria.force_tolerance},
                 {"torque_tolerance", s.criteria.torque_tolerance},
                 {"kinetic_tolerance", s.criteria.kinetic_tolerance},
@@ -402,6 +405,9 @@ void register_pack(CLI::App& app) {
   cmd->add_option("--inertial-number", o->inertial_number, "bound on the inertial number at the target pressure")
       ->capture_default_str();
   cmd->add_option("--controller-gain", o->gain, "gain of the pressure controller")->capture_default_str();
+  cmd->add_option("--controller-floor", o->floor,
+                  "smallest compression rate outside the dead band, over its bound")
+      ->capture_default_str();
   cmd->add_option("--background-damping", o->background_damping,
                   "background damping rate [1/s] (default sqrt(p_t/rho)/d)");
   cmd->add_option("--force-tolerance", o->criteria.force_tolerance, "largest net force on a non-rattler / <F_n>")

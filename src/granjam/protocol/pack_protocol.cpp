@@ -35,6 +35,8 @@ void PackProtocolSettings::validate() const {
   }
   require_positive("--inertial-number", inertial_number);
   require_positive("--controller-gain", controller_gain);
+  if (!(controller_floor >= 0.0 && controller_floor <= 1.0))
+    throw InputError("--controller-floor", fmt::format("must lie in [0, 1] (got {})", controller_floor));
   if (background_damping) require_non_negative("--background-damping", *background_damping);
   require_positive("--force-tolerance", criteria.force_tolerance);
   require_positive("--torque-tolerance", criteria.torque_tolerance);
@@ -53,11 +55,11 @@ std::string PackProtocolSettings::fingerprint() const {
   const Material& m = engine.material;
   std::string f = fmt::format(
       "E {:.17g} nu {:.17g} rho {:.17g} mu {:.17g} e {:.17g} alpha {:.17g} gt {:.17g} skin {:.17g} overlap {:.17g} "
-      "compression_only {} I {:.17g} gain {:.17g} gamma_b {:.17g} ftol {:.17g} ttol {:.17g} ktol {:.17g} ptol {:.17g} "
+      "compression_only {} I {:.17g} gain {:.17g} floor {:.17g} gamma_b {:.17g} ftol {:.17g} ttol {:.17g} ktol {:.17g} ptol {:.17g} "
       "eps {:.17g} m {} control {} check {} max {} pressures",
       m.youngs_modulus, m.poisson_ratio, m.density, engine.friction, engine.restitution,
       engine.damping_coefficient.value_or(-1.0), engine.tangential_damping_factor.value_or(-1.0),
-      engine.skin.value_or(-1.0), engine.max_overlap_fraction, compression_only, inertial_number, controller_gain,
+      engine.skin.value_or(-1.0), engine.max_overlap_fraction, compression_only, inertial_number, controller_gain, controller_floor,
       background_damping.value_or(-1.0), criteria.force_tolerance, criteria.torque_tolerance,
       criteria.kinetic_tolerance, criteria.pressure_tolerance, criteria.force_bearing_threshold,
       criteria.rattler_min_contacts, control_interval, check_interval, max_steps);
@@ -75,6 +77,7 @@ PackProtocol<D>::PackProtocol(const PackProtocolSettings& s, Engine<D> engine)
   for (double x : r) sum += x;
   mean_diameter_ = 2.0 * sum / static_cast<double>(r.size());
   controller_.gain = s.controller_gain;
+  controller_.floor = s.controller_floor;
   controller_.allow_expansion = !s.compression_only;
 }
 
@@ -130,7 +133,8 @@ bool PackProtocol<D>::advance() {
     max_inertial_number_ = std::fmax(
         max_inertial_number_, inertial_number(edot, mean_diameter_, settings_.engine.material.density,
                                               bulk_stress<D>(pressure, mean_diameter_)));
-  if (std::fabs(controller_.relative_error(pressure)) < settings_.criteria.pressure_tolerance)
+  const double error = controller_.relative_error(pressure);
+  if (std::fabs(error) < settings_.criteria.pressure_tolerance || (settings_.compression_only && error < 0.0))
     stage_ = PackStage::relaxation;
   update_time_step();
   engine_.run(settings_.control_interval);
@@ -139,8 +143,10 @@ bool PackProtocol<D>::advance() {
   // Static only in a box at rest (inside the controller's dead band).
   if (steps_in_rung_ % settings_.check_interval != 0 || stage_ != PackStage::relaxation || edot != 0.0) return false;
 
-  const StaticState state = measure_static_state(engine_, settings_.criteria, target);
-  if (!state.satisfies(settings_.criteria)) return false;
+  StaticCriteria criteria = settings_.criteria;
+  criteria.pressure_at_least = settings_.compression_only;
+  const StaticState state = measure_static_state(engine_, criteria, target);
+  if (!state.satisfies(criteria)) return false;
   RungResult r;
   r.target_pressure = target;
   r.state = state;

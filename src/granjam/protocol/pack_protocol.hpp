@@ -23,6 +23,7 @@ struct PackProtocolSettings {
   bool compression_only = false;        ///< --jamming: the box never expands
   double inertial_number = 1e-4;        ///< I_max at the target pressure
   double controller_gain = 1.0;         ///< g of pressure_controller.hpp
+  double controller_floor = 0.1;        ///< f of pressure_controller.hpp
   /// gamma_b [1/s]; default sqrt(p_t / rho) / d, the inverse inertial time at the target.
   std::optional<double> background_damping;
   StaticCriteria criteria;

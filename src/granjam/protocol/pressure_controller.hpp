@@ -1,10 +1,14 @@
 // Isotropic pressure controller of the packing protocol (docs/protocol.md, "Compression"):
 // the box strain rate is proportional to the relative pressure error and bounded so that the
 // inertial number measured at the target pressure stays below I_max:
-//   edot = -edot_max clamp(g (p_t - p) / p_t, lo, 1),  edot_max = I_max sqrt(p_t / rho) / d,
-// lo = -1 (the box may expand back onto the target) or 0 (compression only: every state lies on
-// the compression path), and edot = 0 inside a dead band |p_t - p| < b p_t (b = half the
-// pressure tolerance), so that a packing relaxes in a box at rest once it is near its target.
+//   edot = -edot_max sign(e) clamp(g |e|, f, 1),  e = (p_t - p) / p_t,
+//   edot_max = I_max sqrt(p_t / rho) / d,
+// with edot = 0 inside a dead band |e| < b (b = half the pressure tolerance), so that a packing
+// relaxes in a box at rest once it is near its target, and no expansion (e < 0 gives 0) in
+// compression-only mode (every state lies on the compression path). The floor f (default 0.1)
+// keeps the rate at a tenth of its bound outside the dead band: a purely proportional rate
+// vanishes near the target, where a packing close to jamming creeps (its pressure relaxes as
+// fast as the slow compression raises it), and the error would never enter the band.
 // p is the contact part of the Love–Weber stress (the kinetic part is left out: the target is
 // the static pressure of the final packing). In 2D the pressure is a force per length and the
 // grains are spheres of diameter d in a plane, so the stress in the inertial number is p / d.
@@ -22,6 +26,7 @@ struct PressureController {
   double gain = 1.0;           ///< g
   bool allow_expansion = true;
   double dead_band = 0.0;      ///< b
+  double floor = 0.1;          ///< f, the smallest rate outside the dead band over edot_max
 
   /// edot_max for inertial number `inertial_number` at the target: I_max sqrt(p_t / rho) / d,
   /// `target_stress` the target as a stress (bulk_stress()).
@@ -33,9 +38,9 @@ struct PressureController {
 
   /// Per-axis strain rate of the box (negative: compression).
   double strain_rate(double pressure) const {
-    const double lo = allow_expansion ? -1.0 : 0.0;
-    if (std::fabs(relative_error(pressure)) < dead_band) return 0.0;
-    return -max_strain_rate * std::clamp(gain * relative_error(pressure), lo, 1.0);
+    const double e = relative_error(pressure);
+    if (std::fabs(e) < dead_band || (e < 0.0 && !allow_expansion)) return 0.0;
+    return -max_strain_rate * std::copysign(std::clamp(gain * std::fabs(e), floor, 1.0), e);
   }
 };
 

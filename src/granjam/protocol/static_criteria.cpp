@@ -9,7 +9,9 @@
 namespace granjam {
 
 bool StaticState::satisfies(const StaticCriteria& c) const {
-  return z > 0.0 && pressure_error < c.pressure_tolerance && force_residual < c.force_tolerance &&
+  const bool pressure_ok =
+      c.pressure_at_least ? pressure_deviation > -c.pressure_tolerance : pressure_error < c.pressure_tolerance;
+  return z > 0.0 && pressure_ok && force_residual < c.force_tolerance &&
          torque_residual < c.torque_tolerance && kinetic_ratio < c.kinetic_tolerance;
 }
 
@@ -21,7 +23,8 @@ StaticState measure_static_state(const Engine<D>& e, const StaticCriteria& c, do
                                                                 c.force_bearing_threshold, c.rattler_min_contacts);
   const analysis::BalanceResiduals b = analysis::balance_residuals(net, r);
   s.pressure = trace_over_dim<D>(analysis::contact_stress(net));
-  s.pressure_error = std::fabs(s.pressure - target_pressure) / target_pressure;
+  s.pressure_deviation = (s.pressure - target_pressure) / target_pressure;
+  s.pressure_error = std::fabs(s.pressure_deviation);
   s.force_residual = b.force;
   s.torque_residual = b.torque;
   s.phi = analysis::volume_fraction(net);

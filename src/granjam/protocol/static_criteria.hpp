@@ -16,12 +16,16 @@ struct StaticCriteria {
   double pressure_tolerance = 1e-2;  ///< |p - p_t| < tol p_t
   double force_bearing_threshold = 1e-6;  ///< eps of a force-bearing contact, F_n > eps <F_n>
   int rattler_min_contacts = 2;      ///< m of the rattler rule
+  /// Compression only (--jamming): any pressure above p_t (1 - tol) counts, since the box
+  /// never expands back onto a target it overshot.
+  bool pressure_at_least = false;
 };
 
 /// Everything the criteria look at, and a summary of the network.
 struct StaticState {
   double pressure = 0.0;          ///< contact part of the Love–Weber stress
   double pressure_error = 0.0;    ///< |p - p_t| / p_t
+  double pressure_deviation = 0.0;  ///< (p - p_t) / p_t
   double force_residual = 0.0;    ///< relative to <F_n>
   double torque_residual = 0.0;   ///< relative to <F_n> <R>
   double kinetic_ratio = 0.0;     ///< KE per non-rattler over elastic energy per grain
