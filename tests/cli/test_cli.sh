@@ -213,6 +213,27 @@ elif [ -e "$work/killed.h5.checkpoint" ]; then
 else
   passed=$((passed + 1))
 fi
+# pack --jamming: a ladder of static packings at increasing measured pressure, the jamming point
+# extrapolated, the lowest rung written with the ladder as /protocol series (h5py reads them).
+if OMP_NUM_THREADS=1 "$granjam" pack --n 200 --mu inf --jamming --inertial-number 1e-3 --quiet --json \
+    -o "$work/jam.h5" >"$out" 2>"$err" &&
+  "$python" -c '
+import json, sys, h5py
+d = json.load(open(sys.argv[1]))
+lad = d["ladder"]
+assert d["protocol"] == "jamming" and len(lad) == 4, d
+p = [r["pressure"] for r in lad]
+assert all(a < b for a, b in zip(p, p[1:])), p
+assert all(r["pressure"] > 0.99 * r["target_pressure"] and r["force_residual"] < 1e-4 for r in lad), lad
+assert 3.0 < d["z_c"] < 5.0 and 0.5 < d["phi_c"] < 0.64 and d["z_c_error"] >= 0, d
+f = h5py.File(sys.argv[2], "r")
+assert list(f["protocol/ladder_pressure"][()]) == p and f.attrs["protocol"] == "jamming"
+assert f.attrs["z_c"] == d["z_c"] and abs(f.attrs["pressure"] - p[0]) < 1e-9 * p[0]
+' "$out" "$work/jam.h5" && [ -z "$(ls "$work" | grep rung)" ]; then
+  passed=$((passed + 1))
+else
+  fail "pack --jamming: $(cat "$err") $(head -c 300 "$out")"
+fi
 expect_error 2 "--resume" pack --n 800 --mu 0.5 --pressure 5e5 --quiet -o "$work/other.h5" --checkpoint "$work/whole.h5" --resume
 rm -rf "$work"
 

@@ -97,7 +97,10 @@ void PackProtocol<D>::start_rung() {
   const double density = settings_.engine.material.density;
   const double target_stress = bulk_stress<D>(target, mean_diameter_);
   controller_.target = target;
-  controller_.dead_band = 0.5 * settings_.criteria.pressure_tolerance;
+  // Compression only: the box stops wherever p > (1 - tol) p_t, the pressure that counts as
+  // reached, so that a packing that qualifies relaxes in a box at rest; otherwise half the
+  // tolerance on either side.
+  controller_.dead_band = (settings_.compression_only ? 1.0 : 0.5) * settings_.criteria.pressure_tolerance;
   controller_.max_strain_rate =
       PressureController::strain_rate_bound(settings_.inertial_number, target_stress, density, mean_diameter_);
   // Default damping: the inverse inertial time sqrt(p_t / rho) / d of the target pressure.
