@@ -3,11 +3,13 @@
 
 #include <optional>
 #include <string>
+#include <type_traits>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "granjam/material/material.hpp"
+#include "granjam/util/errors.hpp"
 
 namespace granjam::cli {
 
@@ -34,6 +36,18 @@ void apply_threads(const std::optional<int>& threads);
 /// Checks before any work starts that `path` can be created: its directory exists and is
 /// writable. Throws InputError(option).
 void require_writable_output(const std::string& option, const std::string& path);
+
+/// Calls f(std::integral_constant<int, 2>{}) or f(std::integral_constant<int, 3>{}) for dim 2 or
+/// 3; throws InputError("--dim") otherwise.
+template <class F>
+void with_dimension(int dim, F&& f) {
+  if (dim == 2)
+    f(std::integral_constant<int, 2>{});
+  else if (dim == 3)
+    f(std::integral_constant<int, 3>{});
+  else
+    throw InputError("--dim", "must be 2 or 3 (got " + std::to_string(dim) + ")");
+}
 
 /// JSON has no infinity: friction inf is written as the string "inf".
 nlohmann::json friction_json(double mu);

@@ -70,12 +70,7 @@ void register_export(CLI::App& app) {
     require_writable_output("--output", o->output);
     const bool hdf5 = is_hdf5(o->input);
     const int dim = hdf5 ? io::packing_dimension(o->input) : o->dim;
-    if (dim == 2)
-      run<2>(*o, hdf5);
-    else if (dim == 3)
-      run<3>(*o, hdf5);
-    else
-      throw InputError("--dim", fmt::format("must be 2 or 3 (got {})", dim));
+    with_dimension(dim, [&](auto d) { run<d()>(*o, hdf5); });
   });
 }
 

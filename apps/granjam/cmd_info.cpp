@@ -263,10 +263,7 @@ void register_info(CLI::App& app) {
     o->has_mu_override = mu->count() > 0;
     const InfoSettings settings = validate(*o);
     const int dim = io::packing_dimension(o->input);
-    if (dim == 2)
-      run<2>(*o, settings);
-    else
-      run<3>(*o, settings);
+    with_dimension(dim, [&](auto d) { run<d()>(*o, settings); });
   });
 }
 

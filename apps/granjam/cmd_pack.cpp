@@ -117,7 +117,7 @@ PackProtocolSettings validated_settings(const PackOptions& o, const Material& m)
 
   // The box must stay wider than two neighbour cutoffs (2.2 R_max each) up to the densest state.
   const double r_max = o.sizes.radius * std::max(o.sizes.size_ratio, 1.0 + o.sizes.polydispersity);
-  const double grain = o.dim == 3 ? 4.0 / 3.0 * M_PI * std::pow(r_max, 3) : M_PI * r_max * r_max;
+  const double grain = o.dim == 3 ? grain_volume<3>(r_max) : grain_volume<2>(r_max);
   const double densest_length = std::pow(static_cast<double>(o.n) * grain / max_phi_init(o.dim), 1.0 / o.dim);
   if (!(densest_length > 4.4 * r_max * 1.05))
     throw InputError("--n", fmt::format("{} grains are too few for a periodic box (need about {} or more)", o.n,
@@ -439,12 +439,7 @@ void register_pack(CLI::App& app) {
   cmd->add_flag("--keep-ladder", o->keep_ladder, "keep every static packing of the --jamming ladder (OUTPUT.rungK.h5)");
   cmd->callback([o] {
     apply_threads(o->threads);
-    if (o->dim == 2)
-      run<2>(*o);
-    else if (o->dim == 3)
-      run<3>(*o);
-    else
-      throw InputError("--dim", fmt::format("must be 2 or 3 (got {})", o->dim));
+    with_dimension(o->dim, [&](auto d) { run<d()>(*o); });
   });
 }
 

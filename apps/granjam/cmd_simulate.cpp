@@ -93,11 +93,8 @@ void run(const SimulateOptions& o) {
   const double phi = volume_fraction(engine.particles(), engine.box());
   const std::size_t contacts = touching_pairs(engine);
   std::size_t sliding = 0;
-  double max_overlap = 0.0;
-  for (const auto& s : engine.slots()) {
-    sliding += (s.overlap > 0.0 && s.sliding) ? 1 : 0;
-    max_overlap = std::fmax(max_overlap, s.overlap);
-  }
+  for (const auto& s : engine.slots()) sliding += (s.overlap > 0.0 && s.sliding) ? 1 : 0;
+  const double largest_overlap = max_overlap(engine);
   const Stress<D> sigma = stress(engine);
   const KineticEnergy kinetic = kinetic_energy(engine.particles());
   const ElasticEnergy elastic = elastic_energy(engine);
@@ -138,7 +135,7 @@ void run(const SimulateOptions& o) {
                 {"contacts", contacts},
                 {"contacts_per_grain", contacts_per_grain},
                 {"sliding_contacts", sliding},
-                {"max_overlap_over_radius", max_overlap / o.radius},
+                {"max_overlap_over_radius", largest_overlap / o.radius},
                 {"kinetic_energy", kinetic.total()},
                 {"elastic_energy", elastic.total()},
                 {"neighbor_rebuilds", engine.neighbor_builds()},
@@ -155,7 +152,7 @@ void run(const SimulateOptions& o) {
                            unit, sigma.contact_pressure(), sigma.pressure() - sigma.contact_pressure());
   std::cout << fmt::format("  contacts            {} ({:.3f} per grain), {} sliding\n", contacts, contacts_per_grain,
                            sliding);
-  std::cout << fmt::format("  max overlap         {:.3g} R\n", max_overlap / o.radius);
+  std::cout << fmt::format("  max overlap         {:.3g} R\n", largest_overlap / o.radius);
   std::cout << fmt::format("  energy              kinetic {:.4g} J, elastic {:.4g} J\n", kinetic.total(), elastic.total());
   std::cout << fmt::format("  neighbour rebuilds  {}\n", engine.neighbor_builds());
   std::cout << fmt::format("  wall time           {:.2f} s ({:.3g} particle-steps/s)\n", wall_seconds, throughput);
@@ -188,12 +185,7 @@ void register_simulate(CLI::App& app) {
   cmd->callback([o] {
     apply_threads(o->threads);
     if (o->output) require_writable_output("--output", *o->output);
-    if (o->dim == 2)
-      run<2>(*o);
-    else if (o->dim == 3)
-      run<3>(*o);
-    else
-      throw InputError("--dim", fmt::format("must be 2 or 3 (got {})", o->dim));
+    with_dimension(o->dim, [&](auto d) { run<d()>(*o); });
   });
 }
 

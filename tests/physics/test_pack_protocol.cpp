@@ -175,11 +175,33 @@ TYPED_TEST(pack_protocol, frictional_packing_in_the_file_is_static_and_obeys_the
     EXPECT_LT(std::sqrt(angular_dot(torque[i], torque[i])), s.criteria.torque_tolerance * mean_fn * kRadius)
         << "grain " << i;
   }
+  // Kinetic energy of the non-rattlers per grain over the elastic energy per grain, from the
+  // file: Hertz energy of each overlap plus the spring energy |F_t|^2 / (2 k_t), k_t = 8 G* a
+  // (at rest the tangential force is the spring's).
+  double kinetic = 0.0, elastic = 0.0;
+  std::size_t moving = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (r.rattler[i]) continue;
+    ++moving;
+    kinetic += 0.5 * f.particles.mass[i] * dot(f.particles.velocity[i], f.particles.velocity[i]) +
+               0.5 * sphere_moment_of_inertia(f.particles.mass[i], kRadius) *
+                   angular_dot(f.particles.angular_velocity[i], f.particles.angular_velocity[i]);
+  }
+  for (std::size_t c = 0; c < f.contacts.size(); ++c) {
+    const auto [i, j] = f.contacts.pairs[c];
+    const double overlap = 2.0 * kRadius - norm(f.box.minimum_image(f.particles.position[j] - f.particles.position[i]));
+    const double a = std::sqrt(0.5 * kRadius * overlap);
+    elastic += hertz_normal_energy(moduli.youngs, 0.5 * kRadius, overlap) +
+               dot(f.contacts.tangential_force[c], f.contacts.tangential_force[c]) / (16.0 * moduli.shear * a);
+  }
+  const double kinetic_ratio = kinetic / static_cast<double>(moving) / (elastic / static_cast<double>(n));
+  EXPECT_LT(kinetic_ratio, s.criteria.kinetic_tolerance);
   // The reported state is the one in the file, and it met the criteria.
   const StaticState& st = p.last_result().state;
   EXPECT_TRUE(st.satisfies(s.criteria));
   EXPECT_EQ(st.contacts, f.contacts.size());
   EXPECT_NEAR(st.pressure, s.pressures[0], s.criteria.pressure_tolerance * s.pressures[0]);
+  EXPECT_NEAR(st.kinetic_ratio, kinetic_ratio, 0.01 * kinetic_ratio);
 }
 
 TYPED_TEST(pack_protocol, frictionless_packing_near_jamming_is_isostatic) {

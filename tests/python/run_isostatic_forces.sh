@@ -18,7 +18,7 @@
 #   self-stress (M' = d (N' - 1) + 1). These packings are hyperstatic at their pressures: 16 (3D)
 #   and 4 (2D) self-stresses, so geometry plus pressure leave 15 and 3 directions of f free and the
 #   minimum-norm solution differs from f_sim by an amount the packing sets, not the static
-#   criterion: |f_ls - f_sim| / |f_sim| measured 0.116 (3D) and 0.191 (2D); over seeds 1-3,
+#   criterion: |f_ls - f_sim| / |f_sim| measured 0.109 (3D) and 0.203 (2D); earlier, over seeds 1-3,
 #   0.116-0.197 (3D) and 0.077-0.191 (2D); correlation 0.94-0.99. Tolerance: 0.4 and
 #   correlation > 0.8.
 # Why neither passes by accident: forces uncorrelated with the geometry but with the same mean and

@@ -296,10 +296,9 @@ void Engine<D>::run(std::uint64_t steps) {
 template <int D>
 std::size_t Engine<D>::memory_bytes() const {
   const auto bytes = [](const auto& v) { return capacity_bytes(v); };
-  const Particles<D>& p = particles_;
-  return bytes(p.position) + bytes(p.velocity) + bytes(p.angular_velocity) + bytes(p.force) + bytes(p.torque) +
-         bytes(p.radius) + bytes(p.mass) + bytes(p.inverse_mass) + bytes(p.inverse_inertia) + bytes(p.id) +
-         bytes(slots_) + bytes(histories_) + bytes(wall_contacts_) + neighbors_.memory_bytes();
+  std::size_t grains = 0;
+  particles_.for_each_array([&](const auto& field) { grains += bytes(field); });
+  return grains + bytes(slots_) + bytes(histories_) + bytes(wall_contacts_) + neighbors_.memory_bytes();
 }
 
 template <int D>
@@ -307,17 +306,7 @@ void Engine<D>::save_state(io::BinaryWriter& out) const {
   out.put<std::int32_t>(D);
   out.put(box_.lengths());
   out.put(box_.strain_rate());
-  const Particles<D>& p = particles_;
-  out.put_vector(p.position);
-  out.put_vector(p.velocity);
-  out.put_vector(p.angular_velocity);
-  out.put_vector(p.force);
-  out.put_vector(p.torque);
-  out.put_vector(p.radius);
-  out.put_vector(p.mass);
-  out.put_vector(p.inverse_mass);
-  out.put_vector(p.inverse_inertia);
-  out.put_vector(p.id);
+  particles_.for_each_array([&](const auto& field) { out.put_vector(field); });
   neighbors_.save_state(out);
   out.put_vector(slots_);
   out.put_vector(histories_);
@@ -335,20 +324,10 @@ void Engine<D>::read_grains(io::BinaryReader& in, PeriodicBox<D>& box, Particles
   if (in.get<std::int32_t>() != D) throw std::runtime_error("the checkpoint is for another dimension");
   box = PeriodicBox<D>(in.get<Vec<D>>());
   box.set_strain_rate(in.get<Vec<D>>());
-  in.get_vector(p.position);
-  in.get_vector(p.velocity);
-  in.get_vector(p.angular_velocity);
-  in.get_vector(p.force);
-  in.get_vector(p.torque);
-  in.get_vector(p.radius);
-  in.get_vector(p.mass);
-  in.get_vector(p.inverse_mass);
-  in.get_vector(p.inverse_inertia);
-  in.get_vector(p.id);
-  const std::size_t n = p.position.size();
-  for (std::size_t size : {p.velocity.size(), p.angular_velocity.size(), p.force.size(), p.torque.size(),
-                           p.radius.size(), p.mass.size(), p.inverse_mass.size(), p.inverse_inertia.size(), p.id.size()})
-    if (size != n) throw std::runtime_error("grain arrays of different lengths");
+  p.for_each_array([&](auto& field) { in.get_vector(field); });
+  p.for_each_array([&](const auto& field) {
+    if (field.size() != p.position.size()) throw std::runtime_error("grain arrays of different lengths");
+  });
 }
 
 template <int D>

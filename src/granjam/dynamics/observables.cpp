@@ -1,5 +1,7 @@
 #include "granjam/dynamics/observables.hpp"
 
+#include <cmath>
+
 namespace granjam {
 
 template <int D>
@@ -86,6 +88,13 @@ double volume_fraction(const Particles<D>& p, const PeriodicBox<D>& box) {
 }
 
 template <int D>
+double max_overlap(const Engine<D>& e) {
+  double m = 0.0;
+  for (const auto& slot : e.slots()) m = std::fmax(m, slot.overlap);
+  return m;
+}
+
+template <int D>
 std::size_t touching_pairs(const Engine<D>& e) {
   std::size_t n = 0;
   for (const auto& slot : e.slots()) n += slot.overlap > 0.0 ? 1 : 0;
@@ -101,7 +110,8 @@ std::size_t touching_pairs(const Engine<D>& e) {
   template Angular<D> angular_momentum<D>(const Particles<D>&);      \
   template struct Stress<D>;                                         \
   template Stress<D> stress<D>(const Engine<D>&);                    \
-  template std::size_t touching_pairs<D>(const Engine<D>&);         \
+  template std::size_t touching_pairs<D>(const Engine<D>&);          \
+  template double max_overlap<D>(const Engine<D>&);         \
   template double volume_fraction<D>(const Particles<D>&, const PeriodicBox<D>&);
 GRANJAM_INSTANTIATE(2)
 GRANJAM_INSTANTIATE(3)

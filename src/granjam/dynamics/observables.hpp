@@ -53,6 +53,10 @@ Stress<D> stress(const Engine<D>& e);
 template <int D>
 double volume_fraction(const Particles<D>& p, const PeriodicBox<D>& box);
 
+/// Largest grain–grain overlap of the last force evaluation (0 when nothing touches).
+template <int D>
+double max_overlap(const Engine<D>& e);
+
 /// Number of touching grain pairs (overlap > 0) and touching grain–wall pairs.
 template <int D>
 std::size_t touching_pairs(const Engine<D>& e);

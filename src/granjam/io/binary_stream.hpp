@@ -54,7 +54,7 @@ class BinaryReader {
   void get_vector(std::vector<T>& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     const auto n = get<std::uint64_t>();
-    if (n > (bytes_.size() - offset_) / (sizeof(T) > 0 ? sizeof(T) : 1)) throw std::runtime_error("truncated data");
+    if (n > (bytes_.size() - offset_) / sizeof(T)) throw std::runtime_error("truncated data");
     v.resize(n);
     if (n > 0) std::memcpy(v.data(), take(n * sizeof(T)), n * sizeof(T));
   }

@@ -43,22 +43,18 @@ struct Particles {
     id.push_back(static_cast<std::uint32_t>(id.size()));
   }
 
+  /// Calls f(array) for every per-grain array, always in this order (reordering, checkpoints).
+  template <class F>
+  void for_each_array(F&& f) { visit_arrays(*this, f); }
+  template <class F>
+  void for_each_array(F&& f) const { visit_arrays(*this, f); }
+
   /// Reorders every per-grain array: grain k of the result is grain order[k] of this one.
   void permute(const std::vector<std::uint32_t>& order) {
-    auto apply = [&](auto& field) {
+    for_each_array([&](auto& field) {
       auto copy = field;
       for (std::size_t k = 0; k < order.size(); ++k) field[k] = copy[order[k]];
-    };
-    apply(position);
-    apply(velocity);
-    apply(angular_velocity);
-    apply(force);
-    apply(torque);
-    apply(radius);
-    apply(mass);
-    apply(inverse_mass);
-    apply(inverse_inertia);
-    apply(id);
+    });
   }
 
   /// Grain indices sorted by stable id: the order in which files list the grains.
@@ -82,6 +78,21 @@ struct Particles {
     double m = 0.0;
     for (double r : radius) m = r > m ? r : m;
     return m;
+  }
+
+ private:
+  template <class Self, class F>
+  static void visit_arrays(Self& p, F& f) {
+    f(p.position);
+    f(p.velocity);
+    f(p.angular_velocity);
+    f(p.force);
+    f(p.torque);
+    f(p.radius);
+    f(p.mass);
+    f(p.inverse_mass);
+    f(p.inverse_inertia);
+    f(p.id);
   }
 };
 

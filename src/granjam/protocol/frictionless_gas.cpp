@@ -4,20 +4,10 @@
 #include <cmath>
 
 #include "granjam/dynamics/engine.hpp"
+#include "granjam/dynamics/observables.hpp"
 #include "granjam/dynamics/time_step_advisor.hpp"
 
 namespace granjam {
-namespace {
-
-template <int D>
-double largest_overlap(const Engine<D>& e) {
-  double m = 0.0;
-  for (const auto& s : e.slots()) m = std::fmax(m, s.overlap);
-  return m;
-}
-
-}  // namespace
-
 template <int D>
 GasState<D> frictionless_gas(const std::vector<double>& radii, const Material& m, double phi_init, std::uint64_t seed,
                              GasReport& report) {
@@ -49,11 +39,11 @@ GasState<D> frictionless_gas(const std::vector<double>& radii, const Material& m
   const std::uint64_t cap = 100 * compression_steps + 100000;
   std::uint64_t relaxed = 0;
   engine.refresh();
-  double overlap = largest_overlap(engine) / r_min;
+  double overlap = max_overlap(engine) / r_min;
   while (overlap > kGasOverlapTolerance && relaxed < cap) {
     engine.run(100);
     relaxed += 100;
-    overlap = largest_overlap(engine) / r_min;
+    overlap = max_overlap(engine) / r_min;
   }
   report.max_overlap = overlap;
   report.steps = compression_steps + relaxed;

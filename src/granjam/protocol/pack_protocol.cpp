@@ -116,12 +116,10 @@ void PackProtocol<D>::update_time_step() {
   const Particles<D>& p = engine_.particles();
   double speed2 = 0.0;
   for (const auto& v : p.velocity) speed2 = std::fmax(speed2, dot(v, v));
-  double overlap = 0.0;
-  for (const auto& slot : engine_.slots()) overlap = std::fmax(overlap, slot.overlap);
   double edot = 0.0;
   for (int k = 0; k < D; ++k) edot = std::fmax(edot, std::fabs(engine_.box().strain_rate()[k]));
   const double approach = 2.0 * std::sqrt(speed2) + edot * 2.0 * r_max_;
-  engine_.set_time_step(advise_time_step(settings_.engine.material, r_min_, approach, overlap).time_step);
+  engine_.set_time_step(advise_time_step(settings_.engine.material, r_min_, approach, max_overlap(engine_)).time_step);
 }
 
 template <int D>
