@@ -57,6 +57,8 @@ add_library(granjam_core
   src/granjam/protocol/jamming_extrapolation.cpp
   src/granjam/protocol/static_criteria.cpp
   src/granjam/protocol/pack_protocol.cpp
+  src/granjam/theory/maxwell_counting.cpp
+  src/granjam/theory/force_distributions.cpp
 )
 target_include_directories(granjam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(granjam_core PUBLIC fmt::fmt PRIVATE granjam_warnings)
@@ -76,6 +78,7 @@ add_executable(granjam
   apps/granjam/cmd_export.cpp
   apps/granjam/cmd_pack.cpp
   apps/granjam/cmd_info.cpp
+  apps/granjam/cmd_theory.cpp
 )
 target_link_libraries(granjam PRIVATE granjam_core CLI11::CLI11 nlohmann_json::nlohmann_json granjam_warnings)
 install(TARGETS granjam granjam_core)

@@ -39,3 +39,4 @@ granjam_test(test_jamming_extrapolation unit unit/test_jamming_extrapolation.cpp
 add_test(NAME isostatic_forces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_isostatic_forces.sh $<TARGET_FILE:granjam>)
 set_tests_properties(isostatic_forces PROPERTIES LABELS physics SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
 granjam_test(test_pressure_controller unit unit/test_pressure_controller.cpp)
+granjam_test(test_theory unit unit/test_theory.cpp)

@@ -11,5 +11,6 @@ void register_bench(CLI::App& app);
 void register_export(CLI::App& app);
 void register_pack(CLI::App& app);
 void register_info(CLI::App& app);
+void register_theory(CLI::App& app);
 
 }  // namespace granjam::cli

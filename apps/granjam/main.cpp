@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   granjam::cli::register_export(app);
   granjam::cli::register_pack(app);
   granjam::cli::register_info(app);
+  granjam::cli::register_theory(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

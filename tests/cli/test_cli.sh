@@ -237,6 +237,72 @@ fi
 expect_error 2 "--resume" pack --n 800 --mu 0.5 --pressure 5e5 --quiet -o "$work/other.h5" --checkpoint "$work/whole.h5" --resume
 rm -rf "$work"
 
+# theory: the paper's predictions as JSON (exact end points, mu = inf and lambda = inf as "inf",
+# phi null in 2D), tables as arrays and as CSV; bad input names the option.
+work=$(mktemp -d)
+if "$granjam" theory --dim 3 --mu 0 --json >"$out" 2>"$err" &&
+  "$python" -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["dim"] == 3 and d["z"] == 6 and d["lambda"] == "inf" and d["kappa"] == 3.43 and d["kappa_source"] == "paper", d
+assert abs(d["phi"] - 0.634) < 5e-4 and abs(d["sliding_fraction"] - 2 / 3) < 1e-12 and d["eta"] == 1, d
+' "$out" && "$granjam" theory --dim 3 --mu inf --json >"$out" 2>"$err" &&
+  "$python" -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["z"] == 4 and d["mu"] == "inf" and d["lambda"] == 1 and d["sliding_fraction"] == 0, d
+' "$out" && "$granjam" theory --dim 2 --mu 0.3 --json >"$out" 2>"$err" &&
+  "$python" -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["kappa"] == 3.8 and d["phi"] is None and abs(d["z"] - 3.142) < 5e-4 and abs(d["isostatic_bound"] - 3.390) < 5e-4, d
+assert d["isostatic_margin"] < 0 and d["lambda"] == 1, d
+' "$out" && "$granjam" theory --dim 3 --kappa 3.43 --mu 0.1 >"$out" 2>"$err" && grep -q "^  isostatic margin" "$out"; then
+  passed=$((passed + 1))
+else
+  fail "theory --json: $(cat "$err") $(head -c 300 "$out")"
+fi
+if "$granjam" theory --dim 3 --table mu --mu-min 1e-4 --mu-max 1e4 --points 81 --csv "$work/z.csv" --json >"$out" 2>"$err" &&
+  "$python" -c '
+import csv, json, sys
+d = json.load(open(sys.argv[1]))
+t = d["data"]
+assert d["table"] == "mu" and d["points"] == 81 and d["columns"][:3] == ["mu", "z", "phi"], d["columns"]
+assert all(len(t[c]) == 81 for c in d["columns"]) and t["mu"][0] == 1e-4 and t["mu"][-1] == 1e4 and t["mu"][40] == 1
+assert all(a > b for a, b in zip(t["z"], t["z"][1:])) and 4 < t["z"][-1] < t["z"][0] < 6
+rows = list(csv.DictReader(open(sys.argv[2])))
+assert len(rows) == 81 and abs(float(rows[40]["z"]) - t["z"][40]) < 1e-15 and list(rows[0]) == d["columns"]
+' "$out" "$work/z.csv" &&
+  "$granjam" theory --dim 2 --table u --mu 0.3 --points 11 --json >"$out" 2>"$err" &&
+  "$python" -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["columns"] == ["u", "p_inf", "cdf_inf", "collapse"] and len(d["data"]["u"]) == 11 and d["lambda"] == 1, d
+assert d["data"]["collapse"] == d["data"]["p_inf"]
+' "$out" && "$granjam" theory --dim 2 --table theta --points 5 >"$out" 2>"$err" && grep -q "theta  *g  *p_less" "$out" &&
+  [ "$(grep -c . "$out")" -eq 7 ]; then
+  passed=$((passed + 1))
+else
+  fail "theory --table: $(cat "$err") $(head -c 300 "$out")"
+fi
+expect_error 2 "--dim" theory --dim 4 --mu 0.1
+expect_error 2 "--kappa" theory --kappa 0 --mu 0.1
+expect_error 2 "--kappa" theory --kappa -3 --mu 0.1
+expect_error 2 "--mu" theory --mu -0.1
+expect_error 2 "--mu" theory --mu nan
+expect_error 2 "--mu" theory
+expect_error 2 "--mu" theory --table mu --mu 0.3
+expect_error 2 "--mu" theory --table u --mu 0
+expect_error 2 "--points" theory --table mu --points 1
+expect_error 2 "--points" theory --mu 0.3 --points 10
+expect_error 2 "--mu-min" theory --table mu --mu-min 10 --mu-max 1
+expect_error 2 "--mu-min" theory --table mu --mu-min 0
+expect_error 2 "--mu-min" theory --mu 0.3 --mu-min 1e-3
+expect_error 2 "--table" theory --table z
+expect_error 2 "--csv" theory --table mu --csv /nonexistent/dir/z.csv
+if [ -n "$(ls "$work" | grep -v '^z.csv$')" ]; then fail "theory left files: $(ls "$work")"; else passed=$((passed + 1)); fi
+rm -rf "$work"
+
 # The same seed gives the same bits; another thread count too.
 a=$("$granjam" simulate --n 400 --steps 300 --json --quiet --threads 1 | grep -v -E 'wall_seconds|per_second')
 b=$("$granjam" simulate --n 400 --steps 300 --json --quiet --threads 2 | grep -v -E 'wall_seconds|per_second')
