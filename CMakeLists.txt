@@ -59,6 +59,10 @@ add_library(granjam_core
   src/granjam/protocol/pack_protocol.cpp
   src/granjam/theory/maxwell_counting.cpp
   src/granjam/theory/force_distributions.cpp
+  src/granjam/analysis/histogram.cpp
+  src/granjam/analysis/fits.cpp
+  src/granjam/analysis/force_statistics.cpp
+  src/granjam/io/csv_table.cpp
 )
 target_include_directories(granjam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(granjam_core PUBLIC fmt::fmt PRIVATE granjam_warnings)
@@ -78,9 +82,13 @@ add_executable(granjam
   apps/granjam/cmd_export.cpp
   apps/granjam/cmd_pack.cpp
   apps/granjam/cmd_info.cpp
+  apps/granjam/cmd_analyze.cpp
+  apps/granjam/cmd_reproduce.cpp
   apps/granjam/cmd_theory.cpp
 )
 target_link_libraries(granjam PRIVATE granjam_core CLI11::CLI11 nlohmann_json::nlohmann_json granjam_warnings)
+# granjam reproduce runs scripts/reproduce/main.py from the source tree (or --scripts DIR).
+target_compile_definitions(granjam PRIVATE GRANJAM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
 install(TARGETS granjam granjam_core)
 
 if(GRANJAM_BUILD_TESTS)

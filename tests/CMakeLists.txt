@@ -40,3 +40,6 @@ add_test(NAME isostatic_forces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/r
 set_tests_properties(isostatic_forces PROPERTIES LABELS physics SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
 granjam_test(test_pressure_controller unit unit/test_pressure_controller.cpp)
 granjam_test(test_theory unit unit/test_theory.cpp)
+granjam_test(test_force_statistics unit unit/test_force_statistics.cpp)
+add_test(NAME cli_analysis COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_analysis.sh $<TARGET_FILE:granjam>)
+set_tests_properties(cli_analysis PROPERTIES LABELS cli ENVIRONMENT OMP_NUM_THREADS=1)

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
+
+#include <fmt/format.h>
 
 #include <unistd.h>
 
@@ -10,6 +13,7 @@
 #include <omp.h>
 #endif
 
+#include "granjam/analysis/network_statistics.hpp"
 #include "granjam/material/validate.hpp"
 #include "granjam/util/errors.hpp"
 
@@ -89,5 +93,38 @@ nlohmann::json friction_json(double mu) {
 }
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << '\n'; }
+
+std::vector<double> parse_sliding_tolerances(const std::optional<std::string>& given) {
+  if (!given) return analysis::kDefaultSlidingTolerances;
+  const std::string& text = *given;
+  std::vector<double> list;
+  std::stringstream items(text);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    std::size_t used = 0;
+    double value = NAN;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (item.empty() || used != item.size() || !(value >= 0.0 && value < 1.0))
+      throw InputError("--sliding-tolerance", fmt::format("each entry must be a number in [0, 1) (got '{}')", item));
+    list.push_back(value);
+  }
+  if (list.empty() || text.back() == ',')  // getline drops a trailing empty entry
+    throw InputError("--sliding-tolerance",
+                     fmt::format("must be a comma-separated list of numbers in [0, 1) (got '{}')", text));
+  return list;
+}
+
+double packing_friction(const std::string& path, const io::PackingMetadata& metadata) {
+  const auto it = metadata.numbers.find("mu");
+  if (it == metadata.numbers.end())
+    throw InputError(path, fmt::format("packing file '{}' has no float64 root attribute 'mu'; give it with --mu", path));
+  if (!(it->second >= 0.0))
+    throw InputError(path, fmt::format("packing file '{}': attribute mu must be >= 0 or inf (got {})", path, it->second));
+  return it->second;
+}
 
 }  // namespace granjam::cli

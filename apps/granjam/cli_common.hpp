@@ -4,10 +4,12 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "granjam/io/packing_file.hpp"
 #include "granjam/material/material.hpp"
 #include "granjam/util/errors.hpp"
 
@@ -48,6 +50,14 @@ void with_dimension(int dim, F&& f) {
   else
     throw InputError("--dim", "must be 2 or 3 (got " + std::to_string(dim) + ")");
 }
+
+/// --sliding-tolerance: a comma-separated list of eps_s in [0, 1) (unset: the analysis defaults,
+/// analysis::kDefaultSlidingTolerances). Throws InputError("--sliding-tolerance").
+std::vector<double> parse_sliding_tolerances(const std::optional<std::string>& given);
+
+/// The friction of a packing file, its float64 root attribute `mu` (>= 0 or inf). Throws
+/// InputError(path) when it is missing or invalid.
+double packing_friction(const std::string& path, const io::PackingMetadata& metadata);
 
 /// JSON has no infinity: friction inf is written as the string "inf".
 nlohmann::json friction_json(double mu);

@@ -39,29 +39,6 @@ struct InfoSettings {
   std::vector<double> sliding_tolerances;  ///< the first one gives n_m and the margin
 };
 
-std::vector<double> parse_sliding_tolerances(const std::optional<std::string>& given) {
-  if (!given) return analysis::kDefaultSlidingTolerances;
-  const std::string& text = *given;
-  std::vector<double> list;
-  std::stringstream items(text);
-  std::string item;
-  while (std::getline(items, item, ',')) {
-    std::size_t used = 0;
-    double value = NAN;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (item.empty() || used != item.size() || !(value >= 0.0 && value < 1.0))
-      throw InputError("--sliding-tolerance", fmt::format("each entry must be a number in [0, 1) (got '{}')", item));
-    list.push_back(value);
-  }
-  if (list.empty() || text.back() == ',')  // getline drops a trailing empty entry
-    throw InputError("--sliding-tolerance", fmt::format("must be a comma-separated list of numbers in [0, 1) (got '{}')", text));
-  return list;
-}
-
 InfoSettings validate(const InfoOptions& o) {
   InfoSettings s;
   if (!(o.force_threshold >= 0.0) || !std::isfinite(o.force_threshold))
@@ -76,14 +53,7 @@ InfoSettings validate(const InfoOptions& o) {
 
 double friction_of(const InfoOptions& o, const io::PackingMetadata& metadata) {
   if (o.has_mu_override) return o.mu_override;
-  const auto it = metadata.numbers.find("mu");
-  if (it == metadata.numbers.end())
-    throw InputError(o.input, fmt::format("packing file '{}' has no float64 root attribute 'mu'; give it with --mu",
-                                          o.input));
-  if (!(it->second >= 0.0))
-    throw InputError(o.input, fmt::format("packing file '{}': attribute mu must be >= 0 or inf (got {})", o.input,
-                                          it->second));
-  return it->second;
+  return packing_friction(o.input, metadata);
 }
 
 nlohmann::json optional_json(const std::optional<double>& v) {

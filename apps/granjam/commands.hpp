@@ -11,6 +11,8 @@ void register_bench(CLI::App& app);
 void register_export(CLI::App& app);
 void register_pack(CLI::App& app);
 void register_info(CLI::App& app);
+void register_analyze(CLI::App& app);
+void register_reproduce(CLI::App& app);
 void register_theory(CLI::App& app);
 
 }  // namespace granjam::cli

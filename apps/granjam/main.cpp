@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   granjam::cli::register_export(app);
   granjam::cli::register_pack(app);
   granjam::cli::register_info(app);
+  granjam::cli::register_analyze(app);
+  granjam::cli::register_reproduce(app);
   granjam::cli::register_theory(app);
   try {
     app.parse(argc, argv);
