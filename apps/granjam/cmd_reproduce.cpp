@@ -1,0 +1,89 @@
+// granjam reproduce: the paper, end to end — the packings of a fixed recipe, their analysis, the
+// figures and DIR/report.md. The orchestration (job scheduling, resumption, report) is the Python
+// program scripts/reproduce/main.py (Debian's /usr/bin/python3 with numpy and matplotlib); this
+// command checks its options, finds the scripts and this executable, and hands over.
+// docs/reproduce.md.
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "granjam/util/errors.hpp"
+
+namespace granjam::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ReproduceOptions {
+  std::string scale = "quick";
+  std::string out;
+  int jobs = 0;  // 0: one per core
+  int threads = 1;
+  std::string scripts = GRANJAM_SCRIPTS_DIR;
+  std::string python = "/usr/bin/python3";
+  bool no_figures = false, dry_run = false, quiet = false;
+};
+
+void run(const ReproduceOptions& o) {
+  if (o.scale != "quick" && o.scale != "paper")
+    throw InputError("--scale", fmt::format("must be quick or paper (got '{}')", o.scale));
+  if (o.jobs < 0) throw InputError("--jobs", fmt::format("must be at least 1 (got {})", o.jobs));
+  if (o.threads < 1) throw InputError("--threads", fmt::format("must be at least 1 (got {})", o.threads));
+  std::error_code ec;
+  if (fs::exists(o.out, ec) && !fs::is_directory(o.out, ec))
+    throw InputError("--out", fmt::format("'{}' exists and is not a directory", o.out));
+  if (!fs::exists(o.out, ec)) require_writable_output("--out", o.out);
+  const fs::path main_py = fs::path(o.scripts) / "reproduce" / "main.py";
+  if (!fs::is_regular_file(main_py, ec))
+    throw InputError("--scripts", fmt::format("no reproduce/main.py under '{}' (give granjam's scripts directory)",
+                                              o.scripts));
+  if (access(o.python.c_str(), X_OK) != 0)
+    throw InputError("--python", fmt::format("'{}' is not executable (Debian's python3 with python3-numpy and "
+                                             "python3-matplotlib)", o.python));
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find the granjam executable (/proc/self/exe): " + ec.message());
+
+  std::vector<std::string> args = {o.python, main_py.string(), "--scale", o.scale, "--out", o.out,
+                                   "--granjam", self.string(), "--threads", std::to_string(o.threads)};
+  if (o.jobs > 0) args.insert(args.end(), {"--jobs", std::to_string(o.jobs)});
+  if (o.no_figures) args.push_back("--no-figures");
+  if (o.dry_run) args.push_back("--dry-run");
+  if (o.quiet) args.push_back("--quiet");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  execv(o.python.c_str(), argv.data());
+  throw std::runtime_error(fmt::format("cannot run '{}': {}", o.python, std::strerror(errno)));
+}
+
+}  // namespace
+
+void register_reproduce(CLI::App& app) {
+  auto o = std::make_shared<ReproduceOptions>();
+  auto* cmd = app.add_subcommand("reproduce", "Reproduce the paper: packings of a fixed recipe, analysis, figures and "
+                                              "report.md (resumable)");
+  cmd->add_option("--scale", o->scale, "quick (under 30 minutes on 2 cores) or paper (N = 10,000, 20 packings per point)")
+      ->capture_default_str();
+  cmd->add_option("--out", o->out, "directory for packings, analysis, figures and report.md (reused: finished "
+                                   "packings are kept)")
+      ->required();
+  cmd->add_option("--jobs", o->jobs, "packings made side by side (default: one per core)");
+  cmd->add_option("--threads", o->threads, "OpenMP threads per packing")->capture_default_str();
+  cmd->add_option("--scripts", o->scripts, "granjam's scripts directory")->capture_default_str();
+  cmd->add_option("--python", o->python, "Python with numpy and matplotlib")->capture_default_str();
+  cmd->add_flag("--no-figures", o->no_figures, "skip the figures");
+  cmd->add_flag("--dry-run", o->dry_run, "list the packings of the recipe and exit");
+  cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace granjam::cli
