@@ -43,6 +43,9 @@ granjam_test(test_theory unit unit/test_theory.cpp)
 granjam_test(test_force_statistics unit unit/test_force_statistics.cpp)
 add_test(NAME cli_analysis COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_analysis.sh $<TARGET_FILE:granjam>)
 set_tests_properties(cli_analysis PROPERTIES LABELS cli ENVIRONMENT OMP_NUM_THREADS=1)
+# granjam reproduce end to end on its smoke recipe (tiny packings, analysis, figures, report.md; about a minute).
+add_test(NAME reproduce_smoke COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_reproduce_smoke.sh $<TARGET_FILE:granjam>)
+set_tests_properties(reproduce_smoke PROPERTIES LABELS physics SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
 # The paper's Figures 1-4 from granjam analyze output (scripts/figures, /usr/bin/python3 with numpy and matplotlib; about 30 s).
 add_test(NAME figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_figures.sh $<TARGET_FILE:granjam>)
 set_tests_properties(figures PROPERTIES LABELS physics SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)

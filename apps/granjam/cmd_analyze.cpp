@@ -99,7 +99,8 @@ void validate(const AnalyzeOptions& o) {
     throw InputError("--angle-bins", fmt::format("must be between 1 and 90 (got {})", o.angle_bins));
   if (o.ratio_bins_per_decade < 1 || o.ratio_bins_per_decade > 100)
     throw InputError("--ratio-bins", fmt::format("must be between 1 and 100 (got {})", o.ratio_bins_per_decade));
-  // The output directory: an existing directory, or a new one in an existing writable directory.
+  // The output directory: an existing directory, or a new one in an existing writable directory
+  // (like mkdir, not mkdir -p: a mistyped path is an error, not a new tree).
   std::error_code ec;
   if (fs::exists(o.out, ec)) {
     if (!fs::is_directory(o.out, ec)) throw InputError("--out", fmt::format("'{}' exists and is not a directory", o.out));
@@ -184,7 +185,8 @@ void write_group_tables(const fs::path& dir, int dim, const GroupResult& g, doub
   io::write_csv_table((dir / "joint_force.csv").string(), joint);
   // P(f, theta)/g(theta) per theta bin beside a exp(-sqrt(a) f).
   io::CsvTable angle = {{"theta_lo", {}}, {"theta_hi", {}}, {"f_lo", {}},           {"f_hi", {}},
-                        {"f", {}},        {"count", {}},    {"density_over_g", {}}, {"formula", {}}};
+                        {"f", {}},        {"count", {}},    {"density_over_g", {}}, {"density_over_g_error", {}},
+                        {"formula", {}}};
   for (std::size_t j = 0; j < d.by_angle.size(); ++j)
     for (std::size_t k = 0; k < d.by_angle[j].bins.size(); ++k) {
       const analysis::Bins& b = d.by_angle[j].bins;
@@ -194,8 +196,10 @@ void write_group_tables(const fs::path& dir, int dim, const GroupResult& g, doub
       angle[3].values.push_back(b.upper(k));
       angle[4].values.push_back(b.centre(k));
       angle[5].values.push_back(d.by_angle[j].counts[k]);
-      angle[6].values.push_back(analysis::force_angle_density_over_g(d, j, k));
-      angle[7].values.push_back(a == a ? theory::joint_force_density_over_g(a, b.centre(k)) : NAN);
+      const double value = analysis::force_angle_density_over_g(d, j, k), count = d.by_angle[j].counts[k];
+      angle[6].values.push_back(value);
+      angle[7].values.push_back(count > 0.0 ? value / std::sqrt(count) : 0.0);  // Poisson
+      angle[8].values.push_back(a == a ? theory::joint_force_density_over_g(a, b.centre(k)) : NAN);
     }
   io::write_csv_table((dir / "force_angle.csv").string(), angle);
   // The cumulative P_<(theta) against sin^(d-1) theta on 91 points.
@@ -226,6 +230,7 @@ nlohmann::json fits_json(const analysis::ForceFits& f, const std::vector<double>
           {"tail_amplitude", estimate_json(f.tail_amplitude)},
           {"stretched_exponent", estimate_json(f.stretched_beta)},
           {"stretched_c", estimate_json(f.stretched_c)},
+          {"stretched_amplitude", estimate_json(f.stretched_amplitude)},
           {"angle_ks_distance", estimate_json(f.angle_ks_distance)},
           {"sliding_fraction", sliding}};
 }
@@ -322,8 +327,10 @@ void run(const AnalyzeOptions& o) {
     ForceStatisticsSettings s = base;
     s.mu = g.mu;
     // The measured collapse factor lambda = 2/(6 - z) in 3D, 1 in 2D (THEORY.md).
-    g.lambda = theory::collapse_factor(D, g.z.value);
-    if (g.mu > 0.0 && std::isfinite(g.lambda))
+    // Defined for frictional packings with d + 1 <= z < 2d (lambda >= 1); NaN otherwise.
+    const bool collapses = g.mu > 0.0 && std::isfinite(g.mu) && g.z.value >= D + 1 && g.z.value < 2 * D;
+    g.lambda = collapses ? theory::collapse_factor(D, g.z.value) : NAN;
+    if (collapses)
       g.collapse_distance = collapse_distance(g.stats.distributions.ratio, s, kappa_inf, g.lambda);
     g.theory = theory::predict_coordination(D, kappa_inf, g.mu);
     const fs::path dir = fs::path(o.out) / g.name;

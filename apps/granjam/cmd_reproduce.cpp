@@ -34,8 +34,8 @@ struct ReproduceOptions {
 };
 
 void run(const ReproduceOptions& o) {
-  if (o.scale != "quick" && o.scale != "paper")
-    throw InputError("--scale", fmt::format("must be quick or paper (got '{}')", o.scale));
+  if (o.scale != "quick" && o.scale != "paper" && o.scale != "smoke")
+    throw InputError("--scale", fmt::format("must be quick, paper or smoke (got '{}')", o.scale));
   if (o.jobs < 0) throw InputError("--jobs", fmt::format("must be at least 1 (got {})", o.jobs));
   if (o.threads < 1) throw InputError("--threads", fmt::format("must be at least 1 (got {})", o.threads));
   std::error_code ec;
@@ -71,7 +71,7 @@ void register_reproduce(CLI::App& app) {
   auto o = std::make_shared<ReproduceOptions>();
   auto* cmd = app.add_subcommand("reproduce", "Reproduce the paper: packings of a fixed recipe, analysis, figures and "
                                               "report.md (resumable)");
-  cmd->add_option("--scale", o->scale, "quick (under 30 minutes on 2 cores) or paper (N = 10,000, 20 packings per point)")
+  cmd->add_option("--scale", o->scale, "quick (under 30 minutes on 2 cores), paper (N = 10,000, 20 packings per point) or smoke (a minute: checks the pipeline)")
       ->capture_default_str();
   cmd->add_option("--out", o->out, "directory for packings, analysis, figures and report.md (reused: finished "
                                    "packings are kept)")

@@ -30,7 +30,7 @@ def _panel_a(ax, g, ctx):
     for k, (lo, hi) in enumerate(edges):
         sel = (t["theta_lo"] == lo) & (t["count"] > 0) & (t["density_over_g"] > 0)
         y = t["density_over_g"][sel]
-        err = y / np.sqrt(t["count"][sel])
+        err = t["density_over_g_error"][sel]
         label = rf"${math.degrees(lo):.0f}^\circ \leq \theta < {math.degrees(hi):.0f}^\circ$"
         fc.positive_errorbar(ax, t["f"][sel], y, err, marker=fc.DATA_MARKERS[k % 9], color=fc.DATA_COLORS[k % 9],
                              markerfacecolor="none", elinewidth=0.6, markersize=3.5, label=label)
@@ -68,6 +68,12 @@ def _panel_b(ax, inf, zero, ctx):
             extra = rf", tail $\sim e^{{-c f_n^{{\beta}}}}$, $\beta = {beta:.2f}$"
             extra += rf"$\pm {beta_err:.2f}$" if beta_err is not None else ""
         curves.append((zero.tables["normal_force"], "f_n", r"$P_0(f_n)$" + extra, 2))
+        c, _ = zero.fit("stretched_c")
+        amplitude, _ = zero.fit("stretched_amplitude")
+        if beta is not None and c is not None and amplitude is not None:
+            # The fitted tail A exp(-c f_n^beta) over the fit range f_n > tail_min (F13).
+            f = np.linspace(ctx.analysis3d.summary["settings"]["tail_min"], 6.0, 100)
+            ax.plot(f, amplitude * np.exp(-c * f ** beta), **{**fc.THEORY_STYLE, "color": fc.DATA_COLORS[2]})
     else:
         ctx.note(NAME, "panel (b): no mu = 0 group, P_0(f_n) left out")
     xmax, ys = 0.0, []

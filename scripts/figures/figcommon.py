@@ -33,7 +33,8 @@ TABLE_COLUMNS = {
     "normal_force": ["f_n_lo", "f_n_hi", "f_n", "count", "density", "density_error"],
     "tangential_force": ["f_t_lo", "f_t_hi", "f_t", "count", "density", "density_error"],
     "joint_force": ["f_t_lo", "f_t_hi", "f_n_lo", "f_n_hi", "count", "density", "formula"],
-    "force_angle": ["theta_lo", "theta_hi", "f_lo", "f_hi", "f", "count", "density_over_g", "formula"],
+    "force_angle": ["theta_lo", "theta_hi", "f_lo", "f_hi", "f", "count", "density_over_g", "density_over_g_error",
+                    "formula"],
     "angle_cumulative": ["theta", "measured", "sin_power"],
 }
 

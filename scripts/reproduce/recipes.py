@@ -34,7 +34,21 @@ PAPER = {
                     "seeds": [1, 2, 3, 4, 5], "options": []},
 }
 
-RECIPES = {"quick": QUICK, "paper": PAPER}
+# A check of the whole pipeline in about a minute (tests/python/run_reproduce_smoke.sh): too few
+# contacts for the paper's numbers, enough to exercise every step.
+SMOKE = {
+    "name": "smoke",
+    "budget": "about a minute on 2 cores: a check of the pipeline, not of the physics",
+    "series": [
+        {"dim": 3, "n": 100, "mus": ["0", "0.3", "inf"], "phis": ["0.55"], "seeds": [1],
+         "protocol": "jamming", "options": ["--inertial-number", "1e-3", "--ladder", "2e4", "4e4", "8e4"]},
+        {"dim": 2, "n": 100, "mus": ["0", "inf"], "phis": ["0.70"], "seeds": [1],
+         "protocol": "jamming", "options": ["--inertial-number", "1e-3", "--size-ratio", "1.4", "--ladder", "2", "4", "8"]},
+    ],
+    "finite_size": None,
+}
+
+RECIPES = {"quick": QUICK, "paper": PAPER, "smoke": SMOKE}
 
 
 def series_tag(series, pressure=None):

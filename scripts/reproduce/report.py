@@ -176,7 +176,8 @@ def write_report(path, recipe, jobs, results, failures, analyses, figures, granj
             p = points.get(mu, {"z_c": (None, None), "phi_c": (None, None), "seeds": 0})
             S = est(g["fits"]["sliding_fraction"].get(f"{summary['settings']['sliding_tolerances'][0]:g}"))
             tphi = t.get("phi")
-            lines.append(f"| {g['mu']} | {p['seeds']} | {fmt(*p['z_c'])} | {fmt(*p['phi_c'], digits=4)} | "
+            mu_text = "inf" if math.isinf(mu) else f"{mu:g}"
+            lines.append(f"| {mu_text} | {p['seeds']} | {fmt(*p['z_c'])} | {fmt(*p['phi_c'], digits=4)} | "
                          f"{fmt(*est(g['z']))} | {t['z']:.3f} | {fmt(tphi, digits=4) if tphi is not None else '-'} | "
                          f"{fmt(*S)} | {t['sliding_fraction']:.3f} | {fmt(*est(g['n_m']))} | "
                          f"{fmt(*est(g['isostatic_margin']))} | {t['isostatic_margin']:.3f} |")

@@ -121,6 +121,7 @@ def run_analyses(granjam, outdir, jobs, quiet=False):
             for g in j["groups"]:
                 groups.setdefault(g, []).append(packing_path(outdir, j))
     dirs = {}
+    os.makedirs(os.path.join(outdir, "analysis"), exist_ok=True)
     for group, files in sorted(groups.items()):
         target = os.path.join(outdir, "analysis", group)
         summary = os.path.join(target, "summary.json")

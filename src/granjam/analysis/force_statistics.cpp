@@ -164,6 +164,7 @@ ForceFits fit(const Superposition& sp, const ForceStatisticsSettings& s) {
   if (se.ok()) {
     f.stretched_beta = value(se.beta);
     f.stretched_c = value(se.c);
+    f.stretched_amplitude = value(se.amplitude);
   }
   // (F9) sliding fraction: |F_t| >= (1 - eps_s) mu F_n; none at mu = inf, undefined at mu = 0.
   for (double eps : s.sliding_tolerances) {
@@ -183,7 +184,7 @@ ForceFits fit(const Superposition& sp, const ForceStatisticsSettings& s) {
 std::vector<Estimate*> estimates(ForceFits& f) {
   std::vector<Estimate*> e = {&f.kappa,     &f.small_ratio_slope, &f.large_ratio_slope, &f.sliding_peak,
                               &f.tail_decay, &f.tail_a,           &f.tail_amplitude,    &f.stretched_beta,
-                              &f.stretched_c, &f.angle_ks_distance};
+                              &f.stretched_c, &f.stretched_amplitude, &f.angle_ks_distance};
   for (auto& s : f.sliding_fraction) e.push_back(&s);
   return e;
 }

@@ -89,7 +89,7 @@ struct ForceFits {
   Estimate tail_decay;            ///< b of P(f, theta)/g = A exp(-b f), f > tail_min (F12)
   Estimate tail_a;                ///< a = b^2 (the paper's a exp(-sqrt(a) f))
   Estimate tail_amplitude;        ///< A (= a if the law holds)
-  Estimate stretched_beta, stretched_c;  ///< P(f_n) ~ exp(-c f_n^beta), f_n > tail_min (F13)
+  Estimate stretched_beta, stretched_c, stretched_amplitude;  ///< P(f_n) = A exp(-c f_n^beta), f_n > tail_min (F13)
   Estimate angle_ks_distance;     ///< sup |P_<(theta) - sin^(d-1) theta| (F14)
   std::vector<Estimate> sliding_fraction;  ///< S for every sliding tolerance (F9)
   // fit ranges as used (u)

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# granjam reproduce end to end on the smoke recipe (docs/reproduce.md): 5 tiny jamming packings
+# (3D and 2D), their analyses, the figures and report.md with the paper-against-measurement table;
+# then a second run that must reuse every packing, and a killed run that must resume.
+# Usage: run_reproduce_smoke.sh GRANJAM_BINARY. Exits 77 (skipped) when /usr/bin/python3 lacks
+# numpy or matplotlib. About a minute on 2 cores.
+set -u
+granjam=$1
+python=/usr/bin/python3
+"$python" -c "import numpy, matplotlib" 2>/dev/null || { echo "numpy/matplotlib missing: skipped"; exit 77; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+status=0
+fail() { echo "FAIL: $*"; status=1; }
+
+"$granjam" reproduce --scale smoke --out "$work/r" --jobs 2 --quiet || fail "reproduce exited $?"
+report="$work/r/report.md"
+[ -s "$report" ] || fail "no report.md"
+for needle in "| kappa_inf | 3 |" "| kappa_inf | 2 |" "### z_c(mu) and S(mu): d3_phi0.55" "### z_c(mu) and S(mu): d2_phi0.70" \
+  "stretched exponent of P_0(f_n)" "- alpha: theory 0.667" "5 of 5 packings done"; do
+  grep -q -F -- "$needle" "$report" || fail "report lacks '$needle'"
+done
+# Every figure the report shows exists and is not empty.
+grep -o '](figures/[^)]*)' "$report" | sed 's/](//; s/)$//' >"$work/figs"
+[ "$(wc -l <"$work/figs")" -ge 4 ] || fail "report shows $(wc -l <"$work/figs") figures"
+while read -r f; do [ -s "$work/r/$f" ] || fail "figure $f missing"; done <"$work/figs"
+# Both mu = 0 rows (3D, 2D) carry a measured z_c, not "not determined".
+[ "$(grep -c -E '^\| 0 \| 1 \| [0-9.]+ \|' "$report")" -eq 2 ] || fail "no z_c rows for mu = 0: $(grep '^| 0 |' "$report")"
+
+# A second run reuses every packing.
+before=$(stat -c %Y "$work/r/packings/"*.h5 | sort | md5sum)
+"$granjam" reproduce --scale smoke --out "$work/r" --jobs 2 2>"$work/log2" || fail "second run exited $?"
+grep -q "5 of 5 packings already done" "$work/log2" || fail "second run did not reuse: $(head -3 "$work/log2")"
+[ "$(stat -c %Y "$work/r/packings/"*.h5 | sort | md5sum)" = "$before" ] || fail "second run rewrote packings"
+
+# A run killed half-way leaves no packing that looks done, and the next run finishes the rest.
+"$granjam" reproduce --scale smoke --out "$work/k" --jobs 1 --quiet --no-figures &
+pid=$!
+sleep 4
+pkill -KILL -P "$pid" 2>/dev/null  # the python driver's children (granjam pack)
+kill -KILL "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+for j in "$work/k/packings/"*.json; do
+  [ -e "$j" ] || continue
+  [ -s "${j%.json}.h5" ] || fail "$(basename "$j") done without its packing"
+done
+"$granjam" reproduce --scale smoke --out "$work/k" --jobs 2 --quiet --no-figures || fail "resumed run exited $?"
+[ "$(ls "$work/k/packings/"*.json | wc -l)" -eq 5 ] || fail "resumed run left $(ls "$work/k/packings/"*.json | wc -l) of 5"
+[ -s "$work/k/report.md" ] || fail "resumed run wrote no report"
+
+[ "$status" -eq 0 ] && echo "reproduce smoke: passed"
+exit "$status"
