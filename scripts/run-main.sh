@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
-# Fresh machine to the main job on defaults: install, build, then make one static frictional
-# packing by the paper's protocol (10,000 glass spheres, mu = 0.3, gas at phi 0.55, 500 kPa;
-# about 4 minutes on 2 cores) into pack.h5 and print its contact network (`granjam info`).
-# Extra arguments go to `granjam pack`, e.g. `bash scripts/run-main.sh --n 2000 --mu inf`.
+# Fresh machine to the main job on defaults: install, build, then reproduce the paper at the quick
+# scale (docs/reproduce.md): 32 jamming packings (3D mu sweep at two phi_i, 2D bidisperse), their
+# force statistics, the paper's Figures 1-4 and repro/report.md with the paper's numbers beside the
+# measured ones and the theory's; under 30 minutes on 2 cores, resumable (rerun to continue).
+# Extra arguments go to `granjam reproduce`, e.g. `bash scripts/run-main.sh --scale smoke --out /tmp/s`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
-./build/granjam pack --pressure 500e3 -o pack.h5 "$@"
-./build/granjam info pack.h5
+if [[ " $* " == *" --out "* ]]; then
+  ./build/granjam reproduce "$@"
+else
+  ./build/granjam reproduce --out repro "$@"
+fi

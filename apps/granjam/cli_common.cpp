@@ -87,6 +87,12 @@ void require_writable_output(const std::string& option, const std::string& path)
   if (fs::is_directory(path, ec)) throw InputError(option, "cannot write '" + path + "': it is a directory");
 }
 
+nlohmann::json number_json(double v) {
+  if (std::isnan(v)) return nullptr;
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return v;
+}
+
 nlohmann::json friction_json(double mu) {
   if (std::isinf(mu)) return "inf";
   return mu;

@@ -59,6 +59,10 @@ std::vector<double> parse_sliding_tolerances(const std::optional<std::string>& g
 /// InputError(path) when it is missing or invalid.
 double packing_friction(const std::string& path, const io::PackingMetadata& metadata);
 
+/// A number for JSON, which has neither infinity nor NaN: +-inf as the strings "inf" and "-inf",
+/// NaN (not determined) as null.
+nlohmann::json number_json(double v);
+
 /// JSON has no infinity: friction inf is written as the string "inf".
 nlohmann::json friction_json(double mu);
 

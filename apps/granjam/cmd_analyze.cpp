@@ -71,12 +71,6 @@ analysis::Estimate mean_over(const std::vector<double>& v) {
   return e;
 }
 
-nlohmann::json number_json(double v) {
-  if (std::isnan(v)) return nullptr;
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return v;
-}
-
 nlohmann::json estimate_json(const analysis::Estimate& e) {
   return {{"value", number_json(e.value)}, {"error", number_json(e.error)}};
 }

@@ -14,7 +14,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
-#include "granjam/io/atomic_file.hpp"
+#include "granjam/io/csv_table.hpp"
 #include "granjam/theory/force_distributions.hpp"
 #include "granjam/theory/maxwell_counting.hpp"
 #include "granjam/util/errors.hpp"
@@ -133,11 +133,7 @@ std::vector<double> log_spaced(double lo, double hi, int n) {
   return v;
 }
 
-struct Column {
-  std::string name;
-  std::vector<double> values;
-};
-using Table = std::vector<Column>;
+using Table = io::CsvTable;  // named columns of equal length
 
 Table mu_table(const TheorySettings& s) {
   Table t = {{"mu", {}}, {"z", {}}};
@@ -176,27 +172,10 @@ Table theta_table(const TheorySettings& s) {
   return t;
 }
 
-/// JSON has no infinity: inf is written as the string "inf".
-nlohmann::json number_json(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return v;
-}
-
 std::string number_text(double v) { return std::isinf(v) ? (v > 0 ? "inf" : "-inf") : fmt::format("{:.7g}", v); }
 
 std::string kappa_note(const TheorySettings& s) {
   return s.kappa_from_paper ? "the paper's kappa_inf" : "given";
-}
-
-void write_csv(const std::string& path, const Table& t) {
-  io::write_file_atomically(path, [&t](std::ostream& out) {
-    for (std::size_t c = 0; c < t.size(); ++c) out << (c ? "," : "") << t[c].name;
-    out << '\n';
-    for (std::size_t r = 0; r < t.front().values.size(); ++r) {
-      for (std::size_t c = 0; c < t.size(); ++c) out << (c ? "," : "") << fmt::format("{:.17g}", t[c].values[r]);
-      out << '\n';
-    }
-  });
 }
 
 nlohmann::json inputs_json(const TheorySettings& s) {
@@ -246,10 +225,10 @@ void print_prediction(const TheorySettings& s, const theory::MaxwellPrediction& 
 
 void print_table(const std::string& title, const Table& t) {
   std::cout << "# " << title << '\n';
-  for (const Column& c : t) std::cout << fmt::format("{:>17}", c.name);
+  for (const io::CsvColumn& c : t) std::cout << fmt::format("{:>17}", c.name);
   std::cout << '\n';
   for (std::size_t r = 0; r < t.front().values.size(); ++r) {
-    for (const Column& c : t) std::cout << fmt::format("{:>17}", number_text(c.values[r]));
+    for (const io::CsvColumn& c : t) std::cout << fmt::format("{:>17}", number_text(c.values[r]));
     std::cout << '\n';
   }
 }
@@ -287,12 +266,12 @@ void run(const TheoryOptions& o, const TheorySettings& s) {
     title = fmt::format("granjam theory: {}D, density of states g(theta) and P_<(theta) ({} points on [0, pi/2])",
                         s.dim, s.points);
   }
-  if (s.csv) write_csv(*s.csv, t);
+  if (s.csv) io::write_csv_table(*s.csv, t);
   if (o.json) {
     j["table"] = s.table_name;
     j["points"] = s.points;
     nlohmann::json columns = nlohmann::json::array(), data = nlohmann::json::object();
-    for (const Column& c : t) {
+    for (const io::CsvColumn& c : t) {
       columns.push_back(c.name);
       nlohmann::json values = nlohmann::json::array();
       for (double v : c.values) values.push_back(number_json(v));

@@ -6,6 +6,8 @@
 #include <complex>
 #include <stdexcept>
 
+#include "granjam/theory/maxwell_counting.hpp"
+
 namespace granjam::analysis {
 namespace {
 
@@ -105,7 +107,8 @@ std::optional<double> mobilised_contacts_per_grain(const ContactNetwork<D>& net,
   return static_cast<double>(sliding) / static_cast<double>(kept);
 }
 
-double generalised_isostatic_bound(int dim, double n_m) { return dim + 1.0 + 2.0 * n_m / dim; }
+// (A9) one formula for the measured and the theory side (theory/maxwell_counting.hpp).
+double generalised_isostatic_bound(int dim, double n_m) { return theory::isostatic_bound(dim, n_m); }
 
 template <int D>
 std::optional<double> force_ratio_kappa(const ContactNetwork<D>& net, const RattlerAnalysis& r) {
