@@ -53,6 +53,7 @@ struct PackingSummary {
   double z = 0.0, z_all = 0.0, rattler_fraction = 0.0, phi = 0.0, pressure = 0.0;
   std::optional<double> kappa, n_m, isostatic_margin;
   double force_residual = 0.0;
+  std::optional<double> z_c, phi_c;  ///< pack --jamming's extrapolation to p -> 0, when the file has it
 };
 
 /// Mean and standard error of the mean over packings (error NaN for one packing).
@@ -145,7 +146,7 @@ struct GroupResult {
   double mu = 0.0;
   std::vector<std::size_t> members;
   analysis::ForceStatistics stats;
-  analysis::Estimate z, z_all, phi, pressure, rattler_fraction, n_m, margin;
+  analysis::Estimate z, z_all, phi, pressure, rattler_fraction, n_m, margin, z_c, phi_c;
   double lambda = NAN, collapse_distance = NAN;
   theory::MaxwellPrediction theory;
 };
@@ -254,6 +255,8 @@ void run(const AnalyzeOptions& o) {
     s.n_m = mobilised_contacts_per_grain(net, r, s.mu, tolerances.front());
     if (s.n_m) s.isostatic_margin = r.z - generalised_isostatic_bound(D, *s.n_m);
     s.force_residual = balance_residuals(net, r).force;
+    if (auto it = packing.metadata.numbers.find("z_c"); it != packing.metadata.numbers.end()) s.z_c = it->second;
+    if (auto it = packing.metadata.numbers.find("phi_c"); it != packing.metadata.numbers.end()) s.phi_c = it->second;
     packings.push_back(s);
     samples.push_back(backbone_force_sample(net, r));
   }
@@ -276,7 +279,7 @@ void run(const AnalyzeOptions& o) {
     ForceStatisticsSettings s = base;
     s.mu = mu;
     std::vector<ForceSample> group_samples;
-    std::vector<double> z, z_all, phi, pressure, rattlers, n_m, margin;
+    std::vector<double> z, z_all, phi, pressure, rattlers, n_m, margin, z_c, phi_c;
     for (std::size_t p : members) {
       group_samples.push_back(samples[p]);
       z.push_back(packings[p].z);
@@ -286,6 +289,8 @@ void run(const AnalyzeOptions& o) {
       rattlers.push_back(packings[p].rattler_fraction);
       if (packings[p].n_m) n_m.push_back(*packings[p].n_m);
       if (packings[p].isostatic_margin) margin.push_back(*packings[p].isostatic_margin);
+      if (packings[p].z_c) z_c.push_back(*packings[p].z_c);
+      if (packings[p].phi_c) phi_c.push_back(*packings[p].phi_c);
     }
     g.stats = force_statistics(group_samples, s);
     g.z = mean_over(z);
@@ -295,6 +300,8 @@ void run(const AnalyzeOptions& o) {
     g.rattler_fraction = mean_over(rattlers);
     g.n_m = mean_over(n_m);
     g.margin = mean_over(margin);
+    g.z_c = mean_over(z_c);
+    g.phi_c = mean_over(phi_c);
     results.push_back(std::move(g));
   }
 
@@ -312,7 +319,8 @@ void run(const AnalyzeOptions& o) {
   fs::create_directories(o.out);
   nlohmann::json groups_json = nlohmann::json::array();
   io::CsvTable coordination = {{"mu", {}},        {"packings", {}},       {"z", {}},         {"z_error", {}},
-                               {"z_all", {}},     {"phi", {}},            {"phi_error", {}}, {"kappa", {}},
+                               {"z_all", {}},     {"phi", {}},            {"phi_error", {}}, {"z_c", {}},
+                               {"z_c_error", {}}, {"phi_c", {}},          {"phi_c_error", {}}, {"kappa", {}},
                                {"kappa_error", {}}, {"sliding_fraction", {}}, {"sliding_fraction_error", {}},
                                {"n_m", {}},       {"isostatic_margin", {}}, {"lambda", {}},  {"collapse_distance", {}},
                                {"z_theory", {}},  {"phi_theory", {}},     {"sliding_fraction_theory", {}},
@@ -339,6 +347,10 @@ void run(const AnalyzeOptions& o) {
                                      g.z_all.value,
                                      g.phi.value,
                                      g.phi.error,
+                                     g.z_c.value,
+                                     g.z_c.error,
+                                     g.phi_c.value,
+                                     g.phi_c.error,
                                      f.kappa.value,
                                      f.kappa.error,
                                      f.sliding_fraction.front().value,
@@ -368,7 +380,9 @@ void run(const AnalyzeOptions& o) {
                          {"kappa", optional_json(ps.kappa)},
                          {"n_m", optional_json(ps.n_m)},
                          {"isostatic_margin", optional_json(ps.isostatic_margin)},
-                         {"force_residual", ps.force_residual}});
+                         {"force_residual", ps.force_residual},
+                         {"z_c", optional_json(ps.z_c)},
+                         {"phi_c", optional_json(ps.phi_c)}});
     }
     groups_json.push_back({{"name", g.name},
                            {"mu", friction_json(g.mu)},
@@ -378,6 +392,8 @@ void run(const AnalyzeOptions& o) {
                            {"z", estimate_json(g.z)},
                            {"z_all", estimate_json(g.z_all)},
                            {"phi", estimate_json(g.phi)},
+                           {"z_c", estimate_json(g.z_c)},
+                           {"phi_c", estimate_json(g.phi_c)},
                            {"pressure", estimate_json(g.pressure)},
                            {"rattler_fraction", estimate_json(g.rattler_fraction)},
                            {"n_m", estimate_json(g.n_m)},

@@ -100,9 +100,9 @@ def make(ctx):
         ax.axvline(x, color="0.75", linestyle=":", linewidth=0.8)
     zs = [z0_th, zinf_th]
     for k, (a, label) in enumerate(series):
-        pts = [(x_zero if g.mu == 0 else x_inf if math.isinf(g.mu) else g.mu, g.z, g.z_error or 0.0)
-               for g in a.groups if g.z is not None]
-        dropped = [g.name for g in a.groups if g.z is None]
+        pts = [(x_zero if g.mu == 0 else x_inf if math.isinf(g.mu) else g.mu, g.z_plot, g.z_plot_error or 0.0)
+               for g in a.groups if g.z_plot is not None]
+        dropped = [g.name for g in a.groups if g.z_plot is None]
         if dropped:
             ctx.note(NAME, f"series {label}: z not determined in {', '.join(dropped)}")
         if not pts:
@@ -117,7 +117,8 @@ def make(ctx):
     ax.set_ylim(min(zs) - 0.06 * span, max(zs) + 0.06 * span)
     _log_ticks(ax, xlo, xhi, x_zero, x_inf)
     ax.set_xlabel(r"friction coefficient $\mu$")
-    ax.set_ylabel(r"coordination number $z^\mu$")
+    ax.set_ylabel(r"coordination number at jamming $z_c^\mu$ ($p \to 0$)" if ref.zc_available
+                  else r"coordination number $z^\mu$")
     ax.set_title(rf"{dim}D; {_rule_text(ref)}; $\kappa_\infty$ {ref.kappa_source}", fontsize=8, loc="left")
     ax.legend(loc="lower left", title=legend_title, title_fontsize=7.5)
     _inset(ax, ctx, series, table, dim, kappa, z0_th, zinf_th, xlo, xhi)
@@ -150,10 +151,10 @@ def _inset(ax, ctx, series, table, dim, kappa, z0_th, zinf_th, xlo, xhi):
         z0, zinf = _references(a, z0_th, zinf_th, ctx.options.inset_reference, ctx, label)
         color, marker = fc.DATA_COLORS[k % 9], fc.DATA_MARKERS[k % 9]
         for g in a.groups:
-            if not (0 < g.mu < math.inf) or g.z is None:
+            if not (0 < g.mu < math.inf) or g.z_plot is None:
                 continue
             # Both distances for every finite mu: z^0 - z filled, z - z^inf open.
-            for y, filled, what in ((z0 - g.z, True, "z^0 - z"), (g.z - zinf, False, "z - z^inf")):
+            for y, filled, what in ((z0 - g.z_plot, True, "z^0 - z"), (g.z_plot - zinf, False, "z - z^inf")):
                 if not y > 0:
                     ctx.note(NAME, f"inset: series {label}, {g.name}: {what} = {y:.3g} <= 0, left out of the log plot")
                     continue

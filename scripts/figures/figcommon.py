@@ -212,6 +212,11 @@ class Analysis:
             raise InputError(argument, f"'{path}': groups must be a non-empty list")
         self.settings = s.get("settings") if isinstance(s.get("settings"), dict) else {}
         self.groups = sorted((Group(g, directory, argument, k) for k, g in enumerate(groups)), key=lambda g: g.mu)
+        # The coordination number to plot against mu: the jamming point z_c (pack --jamming's
+        # extrapolation to p -> 0) when every group has it, else z of the packings as they are.
+        self.zc_available = all(estimate(g.entry, "z_c")[0] is not None for g in self.groups)
+        for g in self.groups:
+            g.z_plot, g.z_plot_error = estimate(g.entry, "z_c") if self.zc_available else (g.z, g.z_error)
 
     def group(self, mu):
         for g in self.groups:

@@ -114,7 +114,7 @@ def load_pack_results(outdir, jobs):
 
 def run_analyses(granjam, outdir, jobs, quiet=False):
     """`granjam analyze` for every group of done packings, into DIR/analysis/GROUP; an analysis newer
-    than all its packings is kept. Returns {group: analysis directory}."""
+    than all its packings and than the granjam executable is kept. Returns {group: analysis directory}."""
     groups = {}
     for j in jobs:
         if is_done(outdir, j):
@@ -125,7 +125,8 @@ def run_analyses(granjam, outdir, jobs, quiet=False):
     for group, files in sorted(groups.items()):
         target = os.path.join(outdir, "analysis", group)
         summary = os.path.join(target, "summary.json")
-        if os.path.exists(summary) and os.path.getmtime(summary) >= max(os.path.getmtime(f) for f in files):
+        newest = max([os.path.getmtime(f) for f in files] + [os.path.getmtime(granjam)])
+        if os.path.exists(summary) and os.path.getmtime(summary) >= newest:
             dirs[group] = target
             continue
         if not quiet:
