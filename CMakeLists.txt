@@ -50,6 +50,7 @@ add_library(granjam_core
   src/granjam/io/atomic_file.cpp
   src/granjam/io/visual_formats.cpp
   src/granjam/io/packing_file.cpp
+  src/granjam/io/checksum.cpp
   src/granjam/analysis/contact_network.cpp
   src/granjam/analysis/network_statistics.cpp
   src/granjam/setup/grain_sizes.cpp

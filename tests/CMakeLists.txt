@@ -24,6 +24,9 @@ set_tests_properties(cli_contract PROPERTIES LABELS cli)
 granjam_test(test_lammps_data unit unit/test_lammps_data.cpp)
 granjam_test(test_visual_formats unit unit/test_visual_formats.cpp)
 granjam_test(test_packing_file unit unit/test_packing_file.cpp)
+# The checksum tests alter written files with the HDF5 C API.
+target_include_directories(test_packing_file PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(test_packing_file PRIVATE ${HDF5_C_LIBRARIES})
 
 # h5py (Debian's python3-h5py, in /usr/bin/python3) reads a packing file that granjam wrote.
 add_test(NAME packing_h5py

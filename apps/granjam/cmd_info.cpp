@@ -1,7 +1,8 @@
 // granjam info: the contact network of a packing file — volume fraction, contact stress and
 // pressure, coordination number with rattlers removed (and by other rules), fabric, sliding
 // fraction, mobilised contacts and the margin of generalised isostaticity, kappa, crystalline
-// order, force and torque balance. Definitions: docs/analysis.md.
+// order, force and torque balance. Definitions: docs/analysis.md. With --verify, the file's
+// content checksum is recomputed and compared first (exit 5 on a mismatch or a missing one).
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -25,6 +26,7 @@ namespace {
 struct InfoOptions {
   std::string input;
   bool json = false;
+  bool verify = false;
   double force_threshold = analysis::kDefaultForceBearingThreshold;
   std::optional<int> rattler_min_contacts;
   std::optional<std::string> sliding_tolerances;  // comma-separated; unset: the defaults
@@ -87,10 +89,26 @@ std::string tensor_text(const Tensor<D>& t) {
 
 std::string tolerance_key(double eps_s) { return fmt::format("{:g}", eps_s); }
 
+/// The one-line message of a failed --verify, naming the file.
+std::string checksum_failure(const std::string& path, const io::ChecksumCheck& check) {
+  if (!check.stored)
+    return fmt::format("{}: content checksum missing (a file written before checksums, or not by granjam); "
+                       "computed {}",
+                       path, check.computed);
+  return fmt::format("{}: content checksum mismatch: stored {}, computed {} (the file was changed or damaged)", path,
+                     *check.stored, check.computed);
+}
+
 template <int D>
 void run(const InfoOptions& o, const InfoSettings& s) {
   using namespace analysis;
   const io::Packing<D> packing = io::read_packing<D>(o.input);
+  std::optional<io::ChecksumCheck> check;
+  if (o.verify) {
+    check = io::verify_checksum(packing);
+    // Text: nothing on stdout for a file that fails; JSON: the object (with "ok": false) first.
+    if (!check->ok && !o.json) throw IntegrityError(checksum_failure(o.input, *check));
+  }
   const double mu = friction_of(o, packing.metadata);
   const ContactNetwork<D> net = network_from_packing(packing);
   const int m = s.rattler_min_contacts.value_or(default_rattler_min_contacts(D, mu));
@@ -170,7 +188,13 @@ void run(const InfoOptions& o, const InfoSettings& s) {
       j["q6"] = bond_order;
     else
       j["psi6"] = bond_order;
+    if (check) {
+      j["checksum"] = {{"stored", check->stored ? nlohmann::json(*check->stored) : nlohmann::json(nullptr)},
+                       {"computed", check->computed},
+                       {"ok", check->ok}};
+    }
     print_json(j);
+    if (check && !check->ok) throw IntegrityError(checksum_failure(o.input, *check));
     return;
   }
 
@@ -206,6 +230,7 @@ void run(const InfoOptions& o, const InfoSettings& s) {
     std::cout << fmt::format("  psi6                {:.4f} (global |<psi_6>|, every contact)\n", bond_order);
   std::cout << fmt::format("  force residual      {:.3g} <F_n> (largest on a non-rattler)\n", residuals.force);
   std::cout << fmt::format("  torque residual     {:.3g} <F_n><R>\n", residuals.torque);
+  if (check) std::cout << fmt::format("  checksum ok ({})\n", check->computed);
 }
 
 }  // namespace
@@ -216,6 +241,9 @@ void register_info(CLI::App& app) {
                                          "isostaticity, kappa, crystalline order, force balance");
   cmd->add_option("packing", o->input, "granjam packing file (HDF5)")->required();
   cmd->add_flag("--json", o->json, "print one JSON object");
+  cmd->add_flag("--verify", o->verify,
+                "recompute the file's content checksum and compare it with the stored one; exit 5 when it differs "
+                "or is missing");
   cmd->add_option("--force-threshold", o->force_threshold,
                   "a contact bears force when F_n > EPS <F_n> (<F_n> over every contact)")
       ->type_name("EPS")

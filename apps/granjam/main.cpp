@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
   } catch (const granjam::NotConvergedError& e) {
     std::cerr << "granjam: " << e.what() << '\n';
     return 4;
+  } catch (const granjam::IntegrityError& e) {
+    std::cerr << "granjam: " << e.what() << '\n';
+    return 5;
   } catch (const std::exception& e) {
     std::cerr << "granjam: internal error: " << e.what() << '\n';
     return 1;

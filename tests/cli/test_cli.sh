@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Command-line contract of granjam: bad input gives one line on stderr naming the parameter,
 # exit code 2 and nothing on stdout; a blow-up exits with 3 naming the step; JSON output parses
-# (mu = inf written as "inf", never as a bare Infinity).
+# (mu = inf written as "inf", never as a bare Infinity); a changed packing file fails `info --verify`
+# with 5.
 # Usage: test_cli.sh PATH/TO/granjam
 set -u
 granjam=$1
@@ -142,6 +143,40 @@ expect_error 2 "--force-threshold" info "$cache/s.h5" --force-threshold -1
 expect_error 2 "--force-threshold" info "$cache/s.h5" --force-threshold abc
 expect_error 2 "--sliding-tolerance" info "$cache/s.h5" --sliding-tolerance 1e-3,1.5
 expect_error 2 "--mu" info "$cache/s.h5" --mu -1
+# info --verify: the content checksum of a fresh file checks out (text and JSON; without --verify
+# the JSON has no checksum); a position changed by 1e-9 m and a file without the attribute exit
+# with 5 and one line naming the file (JSON: "ok": false, still printed).
+if "$granjam" info "$cache/s.h5" --verify >"$out" 2>"$err" && grep -q "^  checksum ok (sha256:[0-9a-f]\{64\})$" "$out" &&
+  "$granjam" info "$cache/s.h5" --verify --json >"$out" 2>>"$err" &&
+  "$python" -c '
+import json, sys, h5py
+c = json.load(open(sys.argv[1]))["checksum"]
+assert c["ok"] is True and c["stored"] == c["computed"] and c["computed"].startswith("sha256:"), c
+assert h5py.File(sys.argv[2], "r").attrs["content_checksum"] == c["stored"]
+' "$out" "$cache/s.h5" && "$granjam" info "$cache/s.h5" --json >"$out" 2>>"$err" && ! grep -q checksum "$out" &&
+  cp "$cache/s.h5" "$cache/bad.h5" && cp "$cache/s.h5" "$cache/old.h5" &&
+  "$python" -c '
+import sys, h5py
+with h5py.File(sys.argv[1], "r+") as f:
+    f["particles/position"][0, 0] += 1e-9
+with h5py.File(sys.argv[2], "r+") as f:
+    del f.attrs["content_checksum"]
+' "$cache/bad.h5" "$cache/old.h5" 2>>"$err"; then
+  passed=$((passed + 1))
+else
+  fail "info --verify: $(cat "$err") $(head -c 300 "$out")"
+fi
+expect_error 5 "$cache/bad.h5: content checksum mismatch" info "$cache/bad.h5" --verify
+expect_error 5 "$cache/old.h5: content checksum missing" info "$cache/old.h5" --verify
+"$granjam" info "$cache/bad.h5" --verify --json >"$out" 2>"$err"
+rc=$?
+if [ "$rc" -eq 5 ] && [ "$(wc -l <"$err")" -eq 1 ] &&
+  "$python" -c 'import json,sys; c=json.load(open(sys.argv[1]))["checksum"]; assert c["ok"] is False and c["stored"] != c["computed"], c' "$out"; then
+  passed=$((passed + 1))
+else
+  fail "info --verify --json on a changed file: exit $rc, $(cat "$err") $(head -c 300 "$out")"
+fi
+if "$granjam" info "$cache/bad.h5" >/dev/null 2>"$err"; then passed=$((passed + 1)); else fail "info without --verify refused a changed file: $(cat "$err")"; fi
 rm -rf "$cache"
 
 # pack: bad input is refused before any work, naming the option.

@@ -10,11 +10,17 @@
 //   * Errors: a missing file, a non-HDF5 file and a wrong dim throw InputError naming the path.
 //   * Atomic write: writing into a missing directory throws and leaves nothing; a failed write
 //     leaves no temporary file.
+//   * Content checksum: SHA-256 against the FIPS 180-2 vectors; a written file carries
+//     content_checksum = packing_checksum of what was written, which the read packing reproduces
+//     (not in the metadata; writing a read packing again gives the same bytes); changing one
+//     position in the file (HDF5 C API) or one attribute makes verification fail; a file without
+//     the attribute reads fine and verifies as missing.
 //   * When GRANJAM_H5_SAMPLE is set, a small 3D packing is written there for the h5py check
 //     (tests/python/test_h5py_reads.py).
 //
 // Suites are named packing_* so that `ctest -R packing` selects all of them.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include "support/temp_dir.hpp"
 
@@ -42,6 +48,7 @@
 
 #include "granjam/dynamics/engine.hpp"
 #include "granjam/dynamics/time_step_advisor.hpp"
+#include "granjam/io/checksum.hpp"
 #include "granjam/io/packing_file.hpp"
 #include "granjam/setup/random_gas.hpp"
 #include "granjam/util/errors.hpp"
@@ -342,6 +349,189 @@ TEST(packing_errors, a_failed_write_keeps_the_old_file_and_removes_the_temporary
   inconsistent.contacts.sliding = {0};
   EXPECT_THROW(io::write_packing(path, inconsistent), std::runtime_error);
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"state.h5"});
+}
+
+// ---------------------------------------------------------------------------------------------
+
+TEST(packing_checksum, sha256_matches_the_fips_180_2_vectors) {
+  EXPECT_EQ(io::sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(io::sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  const std::string msg448 = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+  ASSERT_EQ(msg448.size() * 8, 448u);
+  EXPECT_EQ(io::sha256_hex(msg448), "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  // One million 'a', fed in uneven pieces (buffering across blocks).
+  io::Sha256 h;
+  const std::string chunk(997, 'a');
+  std::size_t left = 1000000;
+  for (std::size_t piece = 1; left > 0; piece = piece % 997 + 1) {
+    const std::size_t take = std::min(piece, left);
+    h.update(chunk.data(), take);
+    left -= take;
+  }
+  EXPECT_EQ(h.hex_digest(), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  // Lengths around the padding boundary (55, 56, 63, 64 bytes) agree one-shot and byte by byte.
+  for (std::size_t n : {55u, 56u, 63u, 64u, 65u, 119u, 120u}) {
+    const std::string text(n, 'x');
+    io::Sha256 bytewise;
+    for (char c : text) bytewise.update(&c, 1);
+    EXPECT_EQ(bytewise.hex_digest(), io::sha256_hex(text)) << n;
+  }
+}
+
+std::vector<char> file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<char>(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+/// A random packing with contacts and a /protocol series.
+template <int D>
+io::Packing<D> checksummed_packing() {
+  io::Packing<D> p = random_packing<D>(50, 17);
+  p.contacts.pairs = {{{1, 4}}, {{3, 49}}};
+  p.contacts.normal_force = {2e-3, 0.5};
+  Vec<D> t;
+  for (int a = 0; a < D; ++a) t[a] = 1e-4 * (a + 1);
+  p.contacts.tangential_force = {t, -t};
+  p.contacts.sliding = {0, 1};
+  p.metadata.series["ladder_pressure"] = {1e4, 2e4, 4e4};
+  p.metadata.series["ladder_z"] = {4.1, 4.3, 4.6};
+  return p;
+}
+
+/// Opens `path` read-write with the HDF5 C API, lets `edit` change it, closes it.
+void edit_hdf5(const std::string& path, const std::function<void(hid_t)>& edit) {
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0) << path;
+  edit(file);
+  ASSERT_GE(H5Fclose(file), 0);
+}
+
+template <typename Dim>
+class packing_checksum_file : public ::testing::Test {};
+TYPED_TEST_SUITE(packing_checksum_file, testing_support::Dimensions, testing_support::DimensionName);
+
+TYPED_TEST(packing_checksum_file, round_trips_and_is_not_metadata) {
+  constexpr int D = TypeParam::value;
+  TempDir dir;
+  io::Packing<D> p = checksummed_packing<D>();
+  // Grains out of id order: the checksum is of the file's (id) order.
+  std::vector<std::uint32_t> order(p.particles.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<std::uint32_t>(order.size() - 1 - k);
+  io::Packing<D> shuffled = p;
+  shuffled.particles.permute(order);
+  const std::string expected = io::packing_checksum(p);
+  EXPECT_EQ(io::packing_checksum(shuffled), expected);
+  ASSERT_EQ(expected.size(), 7u + 64u);
+  EXPECT_EQ(expected.substr(0, 7), "sha256:");
+  EXPECT_EQ(expected.find_first_not_of("0123456789abcdef", 7), std::string::npos) << expected;
+  EXPECT_FALSE(p.stored_checksum.has_value());
+
+  const std::string path = dir.file("a.h5");
+  io::write_packing(path, shuffled);
+  const io::Packing<D> q = io::read_packing<D>(path);
+  ASSERT_TRUE(q.stored_checksum.has_value());
+  EXPECT_EQ(*q.stored_checksum, expected);
+  EXPECT_EQ(io::packing_checksum(q), expected);
+  const io::ChecksumCheck check = io::verify_checksum(q);
+  EXPECT_TRUE(check.ok);
+  EXPECT_EQ(check.stored, expected);
+  EXPECT_EQ(check.computed, expected);
+  EXPECT_EQ(q.metadata.strings.count("content_checksum"), 0u);
+  EXPECT_EQ(q.metadata, p.metadata);
+
+  // Writing the read packing again: one attribute, the same checksum, the same bytes. A
+  // metadata entry named content_checksum is ignored like dim.
+  io::Packing<D> again = q;
+  again.stored_checksum = "sha256:stale";
+  again.metadata.strings["content_checksum"] = "sha256:bogus";
+  const std::string path2 = dir.file("b.h5");
+  io::write_packing(path2, again);
+  EXPECT_EQ(io::read_packing<D>(path2).stored_checksum, expected);
+  EXPECT_EQ(file_bytes(path2), file_bytes(path));
+
+  // Every part counts: a metadata value, a series value, a sliding flag, the box.
+  auto differs = [&](auto change) {
+    io::Packing<D> r = p;
+    change(r);
+    return io::packing_checksum(r) != expected;
+  };
+  EXPECT_TRUE(differs([](io::Packing<D>& r) { r.metadata.numbers["restitution"] = 0.5000000000000001; }));
+  EXPECT_TRUE(differs([](io::Packing<D>& r) { r.metadata.strings["protocol"] += " "; }));
+  EXPECT_TRUE(differs([](io::Packing<D>& r) { r.metadata.integers["extra"] = 0; }));
+  EXPECT_TRUE(differs([](io::Packing<D>& r) { r.metadata.series["ladder_z"][2] = 4.6000001; }));
+  EXPECT_TRUE(differs([](io::Packing<D>& r) { r.contacts.sliding[0] = 1; }));
+  EXPECT_TRUE(differs([](io::Packing<D>& r) { r.particles.id[0] += 1000; }));
+  EXPECT_TRUE(differs([](io::Packing<D>& r) { r.box = PeriodicBox<D>(r.box.lengths() * 2.0); }));
+  EXPECT_FALSE(differs([](io::Packing<D>& r) { r.stored_checksum = "anything"; }));
+}
+
+TYPED_TEST(packing_checksum_file, one_changed_value_in_the_file_fails_verification) {
+  constexpr int D = TypeParam::value;
+  TempDir dir;
+  const std::string path = dir.file("p.h5");
+  io::write_packing(path, checksummed_packing<D>());
+  const std::string stored = *io::read_packing<D>(path).stored_checksum;
+
+  // Overwrite one position value (the last bit of one coordinate) in place.
+  edit_hdf5(path, [](hid_t file) {
+    const hid_t set = H5Dopen2(file, "/particles/position", H5P_DEFAULT);
+    ASSERT_GE(set, 0);
+    std::vector<double> x(50 * D);
+    ASSERT_GE(H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data()), 0);
+    x[7] = std::nextafter(x[7], 1.0);
+    ASSERT_GE(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, x.data()), 0);
+    ASSERT_GE(H5Dclose(set), 0);
+  });
+  const io::Packing<D> q = io::read_packing<D>(path);  // still a valid packing
+  const io::ChecksumCheck check = io::verify_checksum(q);
+  EXPECT_FALSE(check.ok);
+  EXPECT_EQ(check.stored, stored);
+  EXPECT_NE(check.computed, stored);
+
+  // An attribute (metadata) changed in place fails too.
+  const std::string path2 = dir.file("attr.h5");
+  io::write_packing(path2, checksummed_packing<D>());
+  edit_hdf5(path2, [](hid_t file) {
+    const hid_t attr = H5Aopen(file, "restitution", H5P_DEFAULT);
+    ASSERT_GE(attr, 0);
+    const double e = 0.25;
+    ASSERT_GE(H5Awrite(attr, H5T_NATIVE_DOUBLE, &e), 0);
+    ASSERT_GE(H5Aclose(attr), 0);
+  });
+  const io::Packing<D> r = io::read_packing<D>(path2);
+  EXPECT_EQ(r.metadata.numbers.at("restitution"), 0.25);
+  EXPECT_FALSE(io::verify_checksum(r).ok);
+}
+
+TEST(packing_checksum_file, a_file_without_the_attribute_reads_and_verifies_as_missing) {
+  TempDir dir;
+  const std::string path = dir.file("old.h5");
+  const io::Packing<3> p = checksummed_packing<3>();
+  io::write_packing(path, p);
+  edit_hdf5(path, [](hid_t file) { ASSERT_GE(H5Adelete(file, "content_checksum"), 0); });
+  const io::Packing<3> q = io::read_packing<3>(path);  // an older file: still read
+  EXPECT_FALSE(q.stored_checksum.has_value());
+  EXPECT_EQ(q.metadata, p.metadata);
+  const io::ChecksumCheck check = io::verify_checksum(q);
+  EXPECT_FALSE(check.ok);
+  EXPECT_FALSE(check.stored.has_value());
+  EXPECT_EQ(check.computed, io::packing_checksum(p));
+
+  // Written again, it gets its checksum back.
+  io::write_packing(path, q);
+  EXPECT_TRUE(io::verify_checksum(io::read_packing<3>(path)).ok);
+
+  // A content_checksum that is not a string is an error naming the file.
+  edit_hdf5(path, [](hid_t file) {
+    ASSERT_GE(H5Adelete(file, "content_checksum"), 0);
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t attr = H5Acreate2(file, "content_checksum", H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT);
+    const std::int64_t v = 1;
+    ASSERT_GE(H5Awrite(attr, H5T_NATIVE_INT64, &v), 0);
+    H5Aclose(attr);
+    H5Sclose(space);
+  });
+  expect_input_error_naming([&] { (void)io::read_packing<3>(path); }, path, "content_checksum is not a string");
 }
 
 // Writes the sample read by tests/python/test_h5py_reads.py (through run_h5py_check.sh).

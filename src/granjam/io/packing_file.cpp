@@ -1,18 +1,22 @@
 #include "granjam/io/packing_file.hpp"
 
 #include "granjam/io/atomic_file.hpp"
-
+#include "granjam/io/checksum.hpp"
 
 #include <hdf5.h>
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <string_view>
 #include <sys/stat.h>
+#include <tuple>
+#include <type_traits>
 #include <utility>
 
 #include <fmt/format.h>
@@ -63,6 +67,12 @@ class Handle {
   hid_t id_ = H5I_INVALID_HID;
   Closer closer_ = nullptr;
 };
+
+/// The root attribute holding the content checksum (packing_checksum).
+constexpr const char* kChecksumAttribute = "content_checksum";
+
+/// Metadata names the writer ignores: dim is always D, the checksum is always computed.
+bool reserved_name(const std::string& name) { return name == "dim" || name == kChecksumAttribute; }
 
 /// One-line errors: HDF5 must not print its error stack on stderr.
 void silence_hdf5() { (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
@@ -150,21 +160,25 @@ void write_content(hid_t file, const Packing<D>& p) {
   for (std::size_t k = 1; k < n; ++k)
     if (g.id[order[k]] == g.id[order[k - 1]]) throw WriteError(fmt::format("grain id {} appears twice", g.id[order[k]]));
 
-  // Root attributes: dim first, then the metadata (any "dim" entry is ignored).
+  // Root attributes: dim first, then the metadata (entries named dim or content_checksum are
+  // ignored), then the checksum of all of it and of the datasets.
   {
     const std::int64_t dim = D;
     write_attribute(file, "dim", H5T_STD_I64LE, H5T_NATIVE_INT64, &dim);
     for (const auto& [name, value] : p.metadata.numbers)
-      if (name != "dim") write_attribute(file, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
+      if (!reserved_name(name)) write_attribute(file, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &value);
     for (const auto& [name, value] : p.metadata.integers)
-      if (name != "dim") write_attribute(file, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value);
+      if (!reserved_name(name)) write_attribute(file, name, H5T_STD_I64LE, H5T_NATIVE_INT64, &value);
     Handle str = utf8_string_type();
     if (!str.valid()) throw WriteError("cannot create the string type");
     for (const auto& [name, value] : p.metadata.strings) {
-      if (name == "dim") continue;
+      if (reserved_name(name)) continue;
       const char* text = value.c_str();
       write_attribute(file, name, str.get(), str.get(), &text);
     }
+    const std::string checksum = packing_checksum(p);
+    const char* text = checksum.c_str();
+    write_attribute(file, kChecksumAttribute, str.get(), str.get(), &text);
   }
 
   {
@@ -257,13 +271,15 @@ class Reader {
     return static_cast<int>(dim);
   }
 
-  PackingMetadata metadata() const {
-    Iteration it{this, {}, {}};
+  /// The root attributes but dim; content_checksum (if present) goes into `checksum`.
+  PackingMetadata metadata(std::optional<std::string>& checksum) const {
+    Iteration it{this, {}, {}, {}};
     hsize_t index = 0;
     if (H5Aiterate2(file_.get(), H5_INDEX_NAME, H5_ITER_INC, &index, &Reader::visit_attribute, &it) < 0) {
       if (!it.error.empty()) fail(it.error);
       fail("cannot read the root attributes");
     }
+    checksum = std::move(it.checksum);
     return it.metadata;
   }
 
@@ -314,6 +330,7 @@ class Reader {
   struct Iteration {
     const Reader* reader;
     PackingMetadata metadata;
+    std::optional<std::string> checksum;
     std::string error;
   };
 
@@ -333,6 +350,10 @@ class Reader {
       return -1;
     }
     Handle type(H5Aget_type(attr.get()), H5Tclose);
+    if (key == kChecksumAttribute && H5Tget_class(type.get()) != H5T_STRING) {
+      it->error = fmt::format("root attribute {} is not a string", key);
+      return -1;
+    }
     switch (H5Tget_class(type.get())) {
       case H5T_FLOAT: {
         double v = 0.0;
@@ -349,7 +370,10 @@ class Reader {
       case H5T_STRING: {
         std::string v;
         if (!read_string_attribute(attr.get(), type.get(), v)) break;
-        it->metadata.strings[key] = std::move(v);
+        if (key == kChecksumAttribute)
+          it->checksum = std::move(v);
+        else
+          it->metadata.strings[key] = std::move(v);
         return 0;
       }
       default:
@@ -448,7 +472,136 @@ Vec<D> vec_at(const std::vector<double>& flat, std::size_t k) {
   return v;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Content checksum: the byte stream of docs/file-format.md ("Content checksum"), fed to SHA-256.
+
+/// The text as stored in the file: HDF5 names and strings end at the first NUL.
+std::string_view stored_text(const std::string& s) { return std::string_view(s.c_str()); }
+
+class ContentStream {
+ public:
+  void u64(std::uint64_t v) {
+    std::uint8_t b[8];
+    for (int k = 0; k < 8; ++k) b[k] = static_cast<std::uint8_t>(v >> (8 * k));
+    hash_.update(b, 8);
+  }
+  void text(std::string_view s) {
+    u64(s.size());
+    hash_.update(s);
+  }
+  void kind(char c) { hash_.update(&c, 1); }
+
+  /// One dataset: path, kind, element size, rank, shape, then the elements little-endian.
+  template <typename T>
+  void dataset(std::string_view path, const std::vector<std::uint64_t>& shape, const std::vector<T>& values) {
+    static_assert(std::is_floating_point_v<T> || std::is_unsigned_v<T>);
+    text(path);
+    kind(std::is_floating_point_v<T> ? 'f' : 'u');
+    u64(sizeof(T));
+    u64(shape.size());
+    for (std::uint64_t d : shape) u64(d);
+    std::vector<std::uint8_t> bytes(values.size() * sizeof(T));
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      std::uint64_t bits = 0;
+      if constexpr (std::is_same_v<T, double>)
+        bits = std::bit_cast<std::uint64_t>(values[k]);
+      else
+        bits = values[k];
+      for (std::size_t b = 0; b < sizeof(T); ++b) bytes[k * sizeof(T) + b] = static_cast<std::uint8_t>(bits >> (8 * b));
+    }
+    hash_.update(bytes.data(), bytes.size());
+  }
+
+  std::string finish() { return "sha256:" + hash_.hex_digest(); }
+
+ private:
+  Sha256 hash_;
+};
+
 }  // namespace
+
+template <int D>
+std::string packing_checksum(const Packing<D>& p) {
+  const auto& g = p.particles;
+  const std::size_t n = g.size();
+  const std::vector<std::size_t> order = g.id_order();  // the file's row order
+  auto vectors = [&](const auto& field, int width) {
+    std::vector<double> flat(n * static_cast<std::size_t>(width));
+    for (std::size_t k = 0; k < n; ++k)
+      for (int a = 0; a < width; ++a) flat[k * width + a] = field[order[k]][a];
+    return flat;
+  };
+  auto scalars = [&](const auto& field) {
+    std::vector<std::decay_t<decltype(field[0])>> out(n);
+    for (std::size_t k = 0; k < n; ++k) out[k] = field[order[k]];
+    return out;
+  };
+  const std::uint64_t nn = n, dd = D;
+  const auto& c = p.contacts;
+  const std::uint64_t mm = c.pairs.size();
+  std::vector<std::uint32_t> pairs;
+  std::vector<double> tangential;
+  for (std::size_t k = 0; k < c.pairs.size(); ++k) {
+    pairs.push_back(c.pairs[k][0]);
+    pairs.push_back(c.pairs[k][1]);
+    for (int a = 0; a < D; ++a) tangential.push_back(k < c.tangential_force.size() ? c.tangential_force[k][a] : 0.0);
+  }
+
+  ContentStream s;
+  s.text("granjam packing v1");
+  s.u64(11 + p.metadata.series.size());
+  // Groups box, particles, contacts, protocol; the datasets of each group sorted by name.
+  s.dataset("box/lengths", {dd}, std::vector<double>(p.box.lengths().c.begin(), p.box.lengths().c.end()));
+  if constexpr (D == 2)
+    s.dataset("particles/angular_velocity", {nn}, scalars(g.angular_velocity));
+  else
+    s.dataset("particles/angular_velocity", {nn, 3}, vectors(g.angular_velocity, 3));
+  s.dataset("particles/id", {nn}, scalars(g.id));
+  s.dataset("particles/mass", {nn}, scalars(g.mass));
+  s.dataset("particles/position", {nn, dd}, vectors(g.position, D));
+  s.dataset("particles/radius", {nn}, scalars(g.radius));
+  s.dataset("particles/velocity", {nn, dd}, vectors(g.velocity, D));
+  s.dataset("contacts/normal_force", {mm}, c.normal_force);
+  s.dataset("contacts/pairs", {mm, 2}, pairs);
+  s.dataset("contacts/sliding", {mm}, c.sliding);
+  s.dataset("contacts/tangential_force", {mm, dd}, tangential);
+  for (const auto& [name, values] : p.metadata.series)  // std::map: sorted by name
+    s.dataset("protocol/" + std::string(stored_text(name)), {values.size()}, values);
+
+  // Root attributes sorted by name: dim and the metadata as written, not content_checksum.
+  std::vector<std::tuple<std::string_view, char, const void*>> attributes;  // name, kind, value
+  const std::int64_t dim = D;
+  attributes.emplace_back("dim", 'i', &dim);
+  for (const auto& [name, value] : p.metadata.numbers)
+    if (!reserved_name(name)) attributes.emplace_back(stored_text(name), 'f', &value);
+  for (const auto& [name, value] : p.metadata.integers)
+    if (!reserved_name(name)) attributes.emplace_back(stored_text(name), 'i', &value);
+  for (const auto& [name, value] : p.metadata.strings)
+    if (!reserved_name(name)) attributes.emplace_back(stored_text(name), 's', &value);
+  std::stable_sort(attributes.begin(), attributes.end(),
+                   [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
+  s.u64(attributes.size());
+  for (const auto& [name, kind, value] : attributes) {
+    s.text(name);
+    s.kind(kind);
+    if (kind == 'f')
+      s.u64(std::bit_cast<std::uint64_t>(*static_cast<const double*>(value)));
+    else if (kind == 'i')
+      s.u64(static_cast<std::uint64_t>(*static_cast<const std::int64_t*>(value)));
+    else
+      s.text(stored_text(*static_cast<const std::string*>(value)));
+  }
+  return s.finish();
+}
+
+template <int D>
+ChecksumCheck verify_checksum(const Packing<D>& p) {
+  ChecksumCheck check;
+  check.stored = p.stored_checksum;
+  check.computed = packing_checksum(p);
+  check.ok = check.stored.has_value() && *check.stored == check.computed;
+  return check;
+}
 
 // ---------------------------------------------------------------------------------------------
 
@@ -532,7 +685,7 @@ Packing<D> read_packing(const std::string& path) {
   if (dim != D) in.fail(fmt::format("dim is {}, expected {}", dim, D));
 
   Packing<D> out;
-  out.metadata = in.metadata();
+  out.metadata = in.metadata(out.stored_checksum);
   out.metadata.series = in.series();
 
   const auto lengths = in.dataset<double>("/box/lengths", {static_cast<hsize_t>(D)}, H5T_FLOAT, H5T_NATIVE_DOUBLE);
@@ -609,6 +762,10 @@ Packing<D> read_packing(const std::string& path) {
 
 int packing_dimension(const std::string& path) { return Reader(path).dimension(); }
 
+template std::string packing_checksum<2>(const Packing<2>&);
+template std::string packing_checksum<3>(const Packing<3>&);
+template ChecksumCheck verify_checksum<2>(const Packing<2>&);
+template ChecksumCheck verify_checksum<3>(const Packing<3>&);
 template PackingContacts<2> contacts_from_engine<2>(const Engine<2>&);
 template PackingContacts<3> contacts_from_engine<3>(const Engine<3>&);
 template void write_packing<2>(const std::string&, const Packing<2>&);

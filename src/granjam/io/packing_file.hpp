@@ -2,7 +2,8 @@
 // written and read with the HDF5 C API and readable by h5py. Layout and conventions:
 // docs/file-format.md.
 //
-//   /                     attributes: dim (int64, = D) and every metadata entry
+//   /                     attributes: dim (int64, = D), every metadata entry and
+//                         content_checksum (string, "sha256:<hex>": packing_checksum)
 //   /box/lengths          (D)      float64 [m]
 //   /particles/position   (N, D)   float64 [m]
 //   /particles/radius     (N)      float64 [m]
@@ -24,6 +25,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,7 +41,8 @@ class Engine;
 namespace granjam::io {
 
 /// Free-form scalars stored as root attributes: float64, int64 and UTF-8 strings. Names must be
-/// unique across the three maps; an entry named "dim" is ignored on writing (dim is always D).
+/// unique across the three maps; entries named "dim" or "content_checksum" are ignored on writing
+/// (dim is always D, the checksum is always computed).
 struct PackingMetadata {
   std::map<std::string, double> numbers;
   std::map<std::string, std::int64_t> integers;
@@ -66,7 +69,27 @@ struct Packing {
   Particles<D> particles;
   PackingContacts<D> contacts;
   PackingMetadata metadata;
+  /// The file's root attribute content_checksum as read (unset for a file without one, e.g.
+  /// older files, and for a packing not read from a file). Ignored on writing.
+  std::optional<std::string> stored_checksum = std::nullopt;
 };
+
+/// The content checksum of `p` as it is (or would be) stored in its file: "sha256:<64 hex>", the
+/// SHA-256 of every dataset (grains in id order) and every root attribute (dim and the metadata;
+/// not content_checksum itself) in the byte stream defined in docs/file-format.md. The same
+/// function serves writing (the stored value) and verification (recomputed from a read packing).
+template <int D>
+std::string packing_checksum(const Packing<D>& p);
+
+/// The outcome of checking a read packing against its stored checksum.
+struct ChecksumCheck {
+  std::optional<std::string> stored;  ///< unset: the file has no content_checksum
+  std::string computed;
+  bool ok = false;  ///< stored and equal to computed
+};
+
+template <int D>
+ChecksumCheck verify_checksum(const Packing<D>& p);
 
 /// Every touching slot (overlap > 0) of the engine's last force evaluation as a contact, with the
 /// grains numbered by the rank of their stable id (= the id for ids 0..N-1), i < j, sorted by
@@ -85,7 +108,8 @@ void write_packing(const std::string& path, const Packing<D>& p);
 
 /// Reads a packing file written for dimension D. Masses are read, not recomputed; inverse mass
 /// and inverse inertia follow from them (1/m, 1/(2/5 m R^2)); forces and torques are zero.
-/// Every root attribute but dim goes into the metadata by type. Errors (missing file, not HDF5,
+/// Every root attribute but dim and content_checksum goes into the metadata by type;
+/// content_checksum (a string, optional) goes into stored_checksum. Errors (missing file, not HDF5,
 /// missing dataset or attribute, wrong shape or type, dim other than D, invalid values) throw
 /// granjam::InputError(path, "packing file '<path>': <what>").
 template <int D>
@@ -94,6 +118,10 @@ Packing<D> read_packing(const std::string& path);
 /// The dim attribute of a packing file (2 or 3); throws InputError like read_packing.
 int packing_dimension(const std::string& path);
 
+extern template std::string packing_checksum<2>(const Packing<2>&);
+extern template std::string packing_checksum<3>(const Packing<3>&);
+extern template ChecksumCheck verify_checksum<2>(const Packing<2>&);
+extern template ChecksumCheck verify_checksum<3>(const Packing<3>&);
 extern template PackingContacts<2> contacts_from_engine<2>(const Engine<2>&);
 extern template PackingContacts<3> contacts_from_engine<3>(const Engine<3>&);
 extern template void write_packing<2>(const std::string&, const Packing<2>&);

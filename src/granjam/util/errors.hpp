@@ -32,4 +32,11 @@ class NotConvergedError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A file's contents do not match its stored checksum, or it has none where one was asked for
+/// (`granjam info --verify`). The message names the file; the CLI exits with 5.
+class IntegrityError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace granjam
