@@ -317,6 +317,8 @@ void run(const AnalyzeOptions& o) {
   }
 
   fs::create_directories(o.out);
+  // An earlier summary goes first: while the tables are rewritten, no summary claims them complete.
+  fs::remove(fs::path(o.out) / "summary.json");
   nlohmann::json groups_json = nlohmann::json::array();
   io::CsvTable coordination = {{"mu", {}},        {"packings", {}},       {"z", {}},         {"z_error", {}},
                                {"z_all", {}},     {"phi", {}},            {"phi_error", {}}, {"z_c", {}},
@@ -329,8 +331,8 @@ void run(const AnalyzeOptions& o) {
     ForceStatisticsSettings s = base;
     s.mu = g.mu;
     // The measured collapse factor lambda = 2/(6 - z) in 3D, 1 in 2D (THEORY.md).
-    // Defined for frictional packings with d + 1 <= z < 2d (lambda >= 1); NaN otherwise.
-    const bool collapses = g.mu > 0.0 && std::isfinite(g.mu) && g.z.value >= D + 1 && g.z.value < 2 * D;
+    // Defined for frictional packings: lambda = 1 in 2D, and in 3D for 4 <= z < 6 (lambda >= 1).
+    const bool collapses = g.mu > 0.0 && std::isfinite(g.mu) && (D == 2 || (g.z.value >= D + 1 && g.z.value < 2 * D));
     g.lambda = collapses ? theory::collapse_factor(D, g.z.value) : NAN;
     if (collapses)
       g.collapse_distance = collapse_distance(g.stats.distributions.ratio, s, kappa_inf, g.lambda);
@@ -480,7 +482,7 @@ void register_analyze(CLI::App& app) {
   cmd->add_option("--kappa-inf", o->kappa_inf,
                   "kappa_inf of the theory (default: measured in the mu = inf packings, else the paper's 3.43 / 3.80)")
       ->type_name("K");
-  cmd->add_option("--bootstrap", o->bootstrap, "bootstrap resamples for groups of fewer than 3 packings (0: no errors)")
+  cmd->add_option("--bootstrap", o->bootstrap, "bootstrap resamples for groups of one packing (0: no errors)")
       ->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of the bootstrap")->capture_default_str();
   cmd->add_option("--angle-bins", o->angle_bins, "theta bins of P(f, theta)/g(theta) on [0, pi/2]")->capture_default_str();

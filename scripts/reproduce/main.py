@@ -56,22 +56,29 @@ def parse(argv):
     return a
 
 
-def make_figures(a, analyses, quiet):
+def make_figures(a, analyses, failures, quiet):
     """The paper's figures from the jamming analyses: 3D (the last phi_i series), 2D, and z(mu) for
-    every 3D phi_i. Returns the figure files."""
+    every 3D phi_i. Returns the figure files; a failure goes into `failures`."""
     three = sorted(g for g in analyses if g.startswith("d3_phi"))
     two = sorted(g for g in analyses if g.startswith("d2_phi"))
     if not three:
         return []
     figdir = os.path.join(a.out, "figures")
-    args = ["/usr/bin/python3", FIGURES, "--analysis3d", analyses[three[-1]], "--out", figdir, "--granjam", a.granjam]
+    args = [sys.executable, FIGURES, "--analysis3d", analyses[three[-1]], "--out", figdir, "--granjam", a.granjam]
     if two:
         args += ["--analysis2d", analyses[two[-1]]]
     for g in three:
         args += ["--phi-series", f"{analyses[g]}:phi_i = {g.split('_phi')[1]}"]
     if not quiet:
         print("reproduce: figures", file=sys.stderr, flush=True)
-    subprocess.run(args, check=True, stdout=subprocess.DEVNULL if quiet else None)
+    done = subprocess.run(args, stdout=subprocess.DEVNULL if quiet else None, stderr=subprocess.PIPE, text=True)
+    if done.stderr and not quiet:
+        print(done.stderr, file=sys.stderr, end="")
+    if done.returncode != 0:
+        lines = [l for l in done.stderr.splitlines() if l.strip()]
+        failures["figures"] = f"exit {done.returncode}: {lines[-1] if lines else 'no message'}"
+    if not os.path.isdir(figdir):
+        return []
     return sorted(os.path.join(figdir, f) for f in os.listdir(figdir) if f.endswith(".png"))
 
 
@@ -90,8 +97,8 @@ def main(argv):
     start = time.monotonic()
     failures = runner.run_packings(a.granjam, a.out, jobs, a.jobs, a.threads, a.quiet)
     results = runner.load_pack_results(a.out, jobs)
-    analyses = runner.run_analyses(a.granjam, a.out, jobs, a.quiet)
-    figures = [] if a.no_figures else make_figures(a, analyses, a.quiet)
+    analyses = runner.run_analyses(a.granjam, a.out, jobs, failures, a.quiet)
+    figures = [] if a.no_figures else make_figures(a, analyses, failures, a.quiet)
     path = os.path.join(a.out, "report.md")
     report.write_report(path, recipe, jobs, results, failures, analyses, figures, a.granjam, time.monotonic() - start)
     if not a.quiet:

@@ -8,7 +8,7 @@ QUICK = {
     "budget": "under 30 minutes on 2 cores (about 1e10 particle-steps)",
     "series": [
         # The mu sweep at the jamming point (pack --jamming), 3D, two initial volume fractions.
-        {"dim": 3, "n": 400, "mus": ["0", "0.01", "0.1", "0.3", "1", "inf"], "phis": ["0.40", "0.55"],
+        {"dim": 3, "n": 400, "mus": ["0", "0.001", "0.01", "0.1", "0.3", "1", "inf"], "phis": ["0.40", "0.55"],
          "seeds": [1, 2], "protocol": "jamming", "options": ["--inertial-number", "1e-3"]},
         # 2D, bidisperse 1:1.4 (monodisperse disks crystallise at small mu).
         {"dim": 2, "n": 400, "mus": ["0", "0.1", "1", "inf"], "phis": ["0.70"],
@@ -35,15 +35,18 @@ PAPER = {
 }
 
 # A check of the whole pipeline in about a minute (tests/python/run_reproduce_smoke.sh): too few
-# contacts for the paper's numbers, enough to exercise every step.
+# contacts for the paper's numbers, enough to exercise every step; checkpoints every half second
+# so that a killed run resumes from them.
 SMOKE = {
     "name": "smoke",
     "budget": "about a minute on 2 cores: a check of the pipeline, not of the physics",
     "series": [
         {"dim": 3, "n": 100, "mus": ["0", "0.3", "inf"], "phis": ["0.55"], "seeds": [1],
-         "protocol": "jamming", "options": ["--inertial-number", "1e-3", "--ladder", "2e4", "4e4", "8e4"]},
+         "protocol": "jamming",
+         "options": ["--inertial-number", "1e-3", "--ladder", "2e4", "4e4", "8e4", "--checkpoint-every", "0.5"]},
         {"dim": 2, "n": 100, "mus": ["0", "inf"], "phis": ["0.70"], "seeds": [1],
-         "protocol": "jamming", "options": ["--inertial-number", "1e-3", "--size-ratio", "1.4", "--ladder", "2", "4", "8"]},
+         "protocol": "jamming",
+         "options": ["--inertial-number", "1e-3", "--size-ratio", "1.4", "--ladder", "2", "4", "8", "--checkpoint-every", "0.5"]},
     ],
     "finite_size": None,
 }

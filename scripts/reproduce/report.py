@@ -71,9 +71,10 @@ def jamming_points(jobs, results, group):
 def power_law_exponent(x, y, yerr):
     """Least-squares slope of log y against log x with its standard error; needs 3 points with y
     above twice its error."""
-    keep = [(a, b, c) for a, b, c in zip(x, y, yerr) if b is not None and b > 2 * (c or 0.0) and b > 0]
+    # A point counts only with an error (2 or more seeds) and a difference above twice that error.
+    keep = [(a, b, c) for a, b, c in zip(x, y, yerr) if b is not None and c and b > 2 * c and b > 0]
     if len(keep) < 3:
-        return None, None, f"{len(keep)} points with z - z_limit above twice its error (3 needed)"
+        return None, None, f"{len(keep)} values of mu with z - z_limit above twice its error (3 needed)"
     lx = np.log([k[0] for k in keep])
     ly = np.log([k[1] for k in keep])
     A = np.vstack([lx, np.ones_like(lx)]).T
@@ -88,6 +89,8 @@ def exponents(points, dim):
     """alpha from z0 - z_c(mu) at mu <= 0.1 and beta from z_c(mu) - z_inf at 1 <= mu < inf, with the
     measured end points z_c(0) and z_c(inf)."""
     out = {}
+    # Only mu values whose z_c exists (a failed or undetermined extrapolation is left out).
+    points = {mu: p for mu, p in points.items() if p["z_c"][0] is not None}
     z0 = points.get(0.0, {}).get("z_c", (None, None))
     zi = points.get(math.inf, {}).get("z_c", (None, None))
     if z0[0] is None:
@@ -95,13 +98,15 @@ def exponents(points, dim):
     else:
         xs = [mu for mu in points if 0 < mu <= 0.1]
         out["alpha"] = power_law_exponent(xs, [z0[0] - points[m]["z_c"][0] for m in xs],
-                                          [math.hypot(points[m]["z_c"][1] or 0, z0[1] or 0) for m in xs])
+                                          [math.hypot(points[m]["z_c"][1], z0[1]) if points[m]["z_c"][1] and z0[1] else None
+                                           for m in xs])
     if zi[0] is None:
         out["beta"] = (None, None, "no mu = inf packings")
     else:
         xs = [mu for mu in points if 1 <= mu < math.inf]
         b = power_law_exponent(xs, [points[m]["z_c"][0] - zi[0] for m in xs],
-                               [math.hypot(points[m]["z_c"][1] or 0, zi[1] or 0) for m in xs])
+                               [math.hypot(points[m]["z_c"][1], zi[1]) if points[m]["z_c"][1] and zi[1] else None
+                                for m in xs])
         out["beta"] = (-b[0] if b[0] is not None else None, b[1], b[2])
     return out
 
@@ -121,7 +126,7 @@ def write_report(path, recipe, jobs, results, failures, analyses, figures, granj
                      f"{', '.join(fs['mus'])} | {fs['phi']} | {len(fs['seeds'])} | {' '.join(fs['options']) or 'defaults'} |")
     lines += ["", f"{len(results)} of {len(jobs)} packings done."]
     if failures:
-        lines += ["", "Failed packings (their logs are in packings/):", ""]
+        lines += ["", "Failures (packing logs are in packings/):", ""]
         lines += [f"- `{tag}`: {msg}" for tag, msg in sorted(failures.items())]
     lines.append("")
 
@@ -133,7 +138,7 @@ def write_report(path, recipe, jobs, results, failures, analyses, figures, granj
     lines.append("")
 
     lines += ["## Paper against measurement", "",
-              "Errors: jackknife over packings (3 or more), else bootstrap over contacts; z_c and phi_c: standard "
+              "Errors: jackknife over packings (2 or more; with 2 a rough estimate), else bootstrap over contacts; z_c and phi_c: standard "
               "error over seeds. Theory: extended Maxwell counting at the measured kappa_inf (docs/theory.md).", ""]
     lines += ["| quantity | dim | series | paper | measured | theory |", "|---|---|---|---|---|---|"]
     jamming_groups = [g for g in sorted(analyses) if "_phi" in g]
@@ -168,18 +173,22 @@ def write_report(path, recipe, jobs, results, failures, analyses, figures, granj
         kappa = summary["kappa_inf"]["value"]
         points = jamming_points(jobs, results, group)
         lines += [f"### z_c(mu) and S(mu): {group} (kappa_inf = {kappa:.3f}, {summary['kappa_inf']['source']})", ""]
+        eps_text = " / ".join(f"{t:g}" for t in summary["settings"]["sliding_tolerances"])
+        lines += [f"S measured for eps_s = {eps_text}; n_m and the margin use the first.", ""]
         lines += ["| mu | seeds | z_c (p -> 0) | phi_c | z (lowest rung) | theory z | theory phi | S measured | "
                   "S theory | n_m | z - (d+1+2n_m/d) | theory margin |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
         for g in summary["groups"]:
             mu = mu_value(g["mu"])
             t = theory(granjam, dim, kappa, mu)
             p = points.get(mu, {"z_c": (None, None), "phi_c": (None, None), "seeds": 0})
-            S = est(g["fits"]["sliding_fraction"].get(f"{summary['settings']['sliding_tolerances'][0]:g}"))
+            # S for every sliding tolerance eps_s: the choice moves S a lot (THEORY.md).
+            tolerances = summary["settings"]["sliding_tolerances"]
+            S_all = " / ".join(fmt(*est(g["fits"]["sliding_fraction"].get(f"{t:g}"))) for t in tolerances)
             tphi = t.get("phi")
             mu_text = "inf" if math.isinf(mu) else f"{mu:g}"
             lines.append(f"| {mu_text} | {p['seeds']} | {fmt(*p['z_c'])} | {fmt(*p['phi_c'], digits=4)} | "
                          f"{fmt(*est(g['z']))} | {t['z']:.3f} | {fmt(tphi, digits=4) if tphi is not None else '-'} | "
-                         f"{fmt(*S)} | {t['sliding_fraction']:.3f} | {fmt(*est(g['n_m']))} | "
+                         f"{S_all} | {t['sliding_fraction']:.3f} | {fmt(*est(g['n_m']))} | "
                          f"{fmt(*est(g['isostatic_margin']))} | {t['isostatic_margin']:.3f} |")
         ex = exponents(points, dim)
         lines.append("")

@@ -112,9 +112,10 @@ def load_pack_results(outdir, jobs):
     return results
 
 
-def run_analyses(granjam, outdir, jobs, quiet=False):
+def run_analyses(granjam, outdir, jobs, failures, quiet=False):
     """`granjam analyze` for every group of done packings, into DIR/analysis/GROUP; an analysis newer
-    than all its packings and than the granjam executable is kept. Returns {group: analysis directory}."""
+    than all its packings and than the granjam executable is kept. A failed analysis goes into
+    `failures` and the others go on. Returns {group: analysis directory}."""
     groups = {}
     for j in jobs:
         if is_done(outdir, j):
@@ -131,6 +132,10 @@ def run_analyses(granjam, outdir, jobs, quiet=False):
             continue
         if not quiet:
             print(f"reproduce: analysing {group} ({len(files)} packings)", file=sys.stderr, flush=True)
-        subprocess.run([granjam, "analyze", *sorted(files), "--out", target], check=True, stdout=subprocess.DEVNULL)
+        done = subprocess.run([granjam, "analyze", *sorted(files), "--out", target], stdout=subprocess.DEVNULL,
+                              stderr=subprocess.PIPE, text=True)
+        if done.returncode != 0:
+            failures[f"analysis {group}"] = f"exit {done.returncode}: {done.stderr.strip()}"
+            continue
         dirs[group] = target
     return dirs

@@ -30,8 +30,9 @@ assert j == json.load(open(os.path.join(d, "summary.json")))
 assert j["dim"] == 3 and [g["name"] for g in j["groups"]] == ["mu_0.3", "mu_inf"], j["groups"]
 assert j["kappa_inf"]["source"] == "measured at mu = inf"
 g = j["groups"][0]
-assert g["mu"] == 0.3 and len(g["packings"]) == 2 and g["error_method"].startswith("bootstrap")
+assert g["mu"] == 0.3 and len(g["packings"]) == 2 and g["error_method"] == "jackknife over 2 packings"
 k = g["fits"]["kappa"]; assert k["value"] > 1 and k["error"] > 0, k
+assert j["groups"][1]["error_method"].startswith("bootstrap")
 assert j["groups"][1]["mu"] == "inf" and j["groups"][1]["fits"]["sliding_fraction"]["0.001"]["value"] == 0
 for name in ["force_ratio", "normal_force", "tangential_force", "joint_force", "force_angle", "angle_cumulative"]:
     rows = list(csv.DictReader(open(os.path.join(d, "mu_0.3", name + ".csv"))))

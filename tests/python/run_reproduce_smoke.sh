@@ -17,7 +17,7 @@ fail() { echo "FAIL: $*"; status=1; }
 report="$work/r/report.md"
 [ -s "$report" ] || fail "no report.md"
 for needle in "| kappa_inf | 3 |" "| kappa_inf | 2 |" "### z_c(mu) and S(mu): d3_phi0.55" "### z_c(mu) and S(mu): d2_phi0.70" \
-  "stretched exponent of P_0(f_n)" "- alpha: theory 0.667" "5 of 5 packings done"; do
+  "stretched exponent of P_0(f_n)" "- alpha: theory 0.667" "5 of 5 packings done" "S measured for eps_s = 0.001 / 1e-06 / 0.01"; do
   grep -q -F -- "$needle" "$report" || fail "report lacks '$needle'"
 done
 # Every figure the report shows exists and is not empty.
@@ -44,9 +44,15 @@ for j in "$work/k/packings/"*.json; do
   [ -e "$j" ] || continue
   [ -s "${j%.json}.h5" ] || fail "$(basename "$j") done without its packing"
 done
+done_before=$(ls "$work/k/packings/"*.json 2>/dev/null | wc -l)
+[ "$done_before" -lt 5 ] || fail "the kill came after every packing was done: nothing was interrupted"
 "$granjam" reproduce --scale smoke --out "$work/k" --jobs 2 --quiet --no-figures || fail "resumed run exited $?"
 [ "$(ls "$work/k/packings/"*.json | wc -l)" -eq 5 ] || fail "resumed run left $(ls "$work/k/packings/"*.json | wc -l) of 5"
 [ -s "$work/k/report.md" ] || fail "resumed run wrote no report"
+# The interrupted and resumed packings are the uninterrupted run's, bit for bit.
+for f in "$work/r/packings/"*.h5; do
+  cmp -s "$f" "$work/k/packings/$(basename "$f")" || fail "$(basename "$f") differs after kill and resume"
+done
 
 [ "$status" -eq 0 ] && echo "reproduce smoke: passed"
 exit "$status"

@@ -91,6 +91,20 @@ TEST(ForceStatistics, RecoversThePaperLawIn3D) {
   ASSERT_EQ(st.fits.sliding_fraction.size(), 3u);
   EXPECT_EQ(st.fits.sliding_fraction[0].value, 0.0);
   EXPECT_FALSE(st.fits.sliding_peak.defined());
+  // Read as if mu were 1: the continuum passes u = 1 but nothing piles up there, so no peak.
+  ForceStatisticsSettings at_one = infinite_friction(3);
+  at_one.mu = 1.0;
+  EXPECT_FALSE(force_statistics(as_packings(d, 2.0e-3, kappa0, 8), at_one).fits.sliding_peak.defined());
+  // P(f, theta)/g(theta) per theta bin against the bin mean of a exp(-sqrt(a) f), in 3D (g = 2 sin cos).
+  const ForceDistributions& dist = st.distributions;
+  for (std::size_t j = 0; j < dist.by_angle.size(); ++j)
+    for (std::size_t k = 5; k < 20; ++k) {
+      const double lo = dist.by_angle[j].bins.lower(k), hi = dist.by_angle[j].bins.upper(k), r = std::sqrt(a);
+      auto prim = [&](double f) { return -a * std::exp(-r * f) * (f / r + 1.0 / a); };
+      const double expected = (prim(hi) - prim(lo)) / (0.5 * (hi * hi - lo * lo));
+      EXPECT_NEAR(force_angle_density_over_g(dist, j, k) / expected, 1.0, 5.0 / std::sqrt(dist.by_angle[j].counts[k]))
+          << j << " " << k;
+    }
 }
 
 TEST(ForceStatistics, SampleMeanNormalisationReadsEveryAAs16Over9In3D) {
@@ -135,6 +149,7 @@ TEST(ForceStatistics, BootstrapErrorsForFewPackingsAndTheyScaleWithTheSample) {
   const ForceStatistics b = force_statistics(as_packings(big, 1.0, 3.43, 1), s);
   const ForceStatistics t = force_statistics(as_packings(small, 1.0, 3.43, 1), s);
   EXPECT_EQ(b.error_method, "bootstrap over contacts (40 resamples)");
+  EXPECT_EQ(force_statistics(as_packings(small, 1.0, 3.43, 2), s).error_method, "jackknife over 2 packings");
   // Standard errors fall as 1/sqrt(N): a factor of 2 for 4x the contacts (within bootstrap noise).
   const double ratio = t.fits.kappa.error / b.fits.kappa.error;
   EXPECT_GT(ratio, 1.4);
@@ -260,6 +275,12 @@ TEST(Fits, ExactLinesPowerLawsAndStretchedExponentials) {
   const StretchedExponentialFit se = fit_stretched_exponential(e, FitRange{0.5, 5.0, 0.0});
   EXPECT_NEAR(se.beta, 1.65, 1e-6);
   EXPECT_NEAR(se.c, 0.7, 1e-6);
+  // An exponent beyond the grid [0.3, 4] is no fit, not the edge value.
+  Histogram steep = e;
+  for (std::size_t k = 0; k < steep.bins.size(); ++k)
+    steep.counts[k] = 1e6 * steep.bins.width(k) * std::exp(-0.7 * std::pow(steep.bins.centre(k) / 2.0, 6.0));
+  EXPECT_FALSE(fit_stretched_exponential(steep, FitRange{0.5, 5.0, 0.0}).ok());
+  EXPECT_TRUE(std::isnan(kolmogorov_smirnov_distance({}, [](double x) { return x; })));
   // KS distance of a sample from its own law is small, from a shifted law large.
   std::vector<double> uniform;
   for (int i = 0; i < 1000; ++i) uniform.push_back((i + 0.5) / 1000.0);

@@ -49,7 +49,7 @@ LineFit fit_log_density(const Histogram& h, const FitRange& range, Transform t) 
   std::vector<double> x, y, w;
   for (std::size_t k = 0; k < h.bins.size(); ++k) {
     const double c = h.bins.centre(k);
-    if (c < range.lo || c > range.hi || h.counts[k] < range.min_count || h.counts[k] <= 0.0) continue;
+    if (!range.holds(h.bins, k) || h.counts[k] < range.min_count || h.counts[k] <= 0.0) continue;
     x.push_back(t(c));
     y.push_back(std::log(h.density(k)));
     w.push_back(h.counts[k]);
@@ -77,8 +77,7 @@ double stretched_residual(const std::vector<double>& x, const std::vector<double
 
 LineFit fit_power_law(const Histogram& h, const FitRange& range) {
   // (F4) ln p = ln A + s ln x.
-  return fit_log_density(h, FitRange{std::max(range.lo, 1e-300), range.hi, range.min_count},
-                         [](double c) { return std::log(c); });
+  return fit_log_density(h, range, [](double c) { return std::log(c); });
 }
 
 LineFit fit_exponential(const Histogram& h, const FitRange& range) {
@@ -90,7 +89,7 @@ LineFit fit_exponential(const std::vector<double>& x, const std::vector<double>&
                         const FitRange& range) {
   std::vector<double> xs, ys, ws;
   for (std::size_t k = 0; k < x.size(); ++k) {
-    if (x[k] < range.lo || x[k] > range.hi || n[k] < range.min_count || !(p[k] > 0.0)) continue;
+    if (x[k] < range.lo || x[k] > range.hi || n[k] < range.min_count || !(p[k] > 0.0)) continue;  // centres given
     xs.push_back(x[k]);
     ys.push_back(std::log(p[k]));
     ws.push_back(n[k]);
@@ -104,7 +103,7 @@ StretchedExponentialFit fit_stretched_exponential(const Histogram& h, const FitR
   std::vector<double> x, y, w;
   for (std::size_t k = 0; k < h.bins.size(); ++k) {
     const double c = h.bins.centre(k);
-    if (c < range.lo || c > range.hi || h.counts[k] < range.min_count || h.counts[k] <= 0.0 || !(c > 0.0)) continue;
+    if (!range.holds(h.bins, k) || h.counts[k] < range.min_count || h.counts[k] <= 0.0 || !(c > 0.0)) continue;
     x.push_back(c);
     y.push_back(std::log(h.density(k)));
     w.push_back(h.counts[k]);
@@ -119,7 +118,9 @@ StretchedExponentialFit fit_stretched_exponential(const Histogram& h, const FitR
     const double r = stretched_residual(x, y, w, beta_min + g * step, nullptr);
     if (r < best_r) best_r = r, best = g;
   }
-  double a = beta_min + std::max(0, best - 1) * step, b = beta_min + std::min(grid, best + 1) * step;
+  // A minimum on the edge of the grid is no fit: the exponent lies outside [beta_min, beta_max].
+  if (best == 0 || best == grid) return fit;
+  double a = beta_min + (best - 1) * step, b = beta_min + (best + 1) * step;
   const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
   double c1 = b - golden * (b - a), c2 = a + golden * (b - a);
   double r1 = stretched_residual(x, y, w, c1, nullptr), r2 = stretched_residual(x, y, w, c2, nullptr);
@@ -144,7 +145,7 @@ StretchedExponentialFit fit_stretched_exponential(const Histogram& h, const FitR
 }
 
 double kolmogorov_smirnov_distance(std::vector<double> sample, const std::function<double(double)>& cdf) {
-  if (sample.empty()) return 0.0;
+  if (sample.empty()) return NAN;
   std::sort(sample.begin(), sample.end());
   const double n = static_cast<double>(sample.size());
   double d = 0.0;

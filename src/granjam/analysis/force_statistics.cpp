@@ -134,10 +134,18 @@ ForceFits fit(const Superposition& sp, const ForceStatisticsSettings& s) {
   if (finite_friction(mu)) {
     // (F8) the sliding peak: the densest of fine logarithmic bins (100 per decade) on
     // [mu/2, 3mu/2], fine enough that the contacts at u = mu stand out of the continuum.
+    // It counts as a peak only within 3 fine bins of mu, with at least min_count contacts and
+    // more than twice the window's mean density; otherwise nothing sits at the Coulomb limit.
     const Histogram fine = histogram(sp.ratio, logarithmic_bins(0.5 * mu, 1.5 * mu, 100));
-    double best = 0.0;
-    for (std::size_t k = 0; k < fine.bins.size(); ++k)
-      if (fine.density(k) > best) best = fine.density(k), f.sliding_peak = value(fine.bins.centre(k));
+    std::size_t best = 0;
+    double mean = 0.0;
+    for (std::size_t k = 0; k < fine.bins.size(); ++k) {
+      mean += fine.density(k) / static_cast<double>(fine.bins.size());
+      if (fine.density(k) > fine.density(best)) best = k;
+    }
+    const double u = fine.bins.centre(best);
+    if (std::abs(std::log10(u / mu)) <= 0.03 && fine.counts[best] >= s.min_count && fine.density(best) > 2.0 * mean)
+      f.sliding_peak = value(u);
   }
   if (d.has_tangential) {
     // (F12) one exponential through P(f, theta)/g of every theta bin, f > tail_min.
@@ -236,7 +244,7 @@ ForceStatistics force_statistics(const std::vector<ForceSample>& packings, const
   const Superposition sp = superpose(packings, scales, s);
   out.distributions = sp.d;
   out.fits = fit(sp, s);
-  const bool jackknife = packings.size() >= 3;
+  const bool jackknife = packings.size() >= 2;
   if (!jackknife && s.bootstrap_resamples < 2) {
     out.error_method = "none";
     return out;

@@ -3,8 +3,8 @@
 // P(f_t, f_n), P(f, theta)/g(theta) and its exponential tail, P(f_n) and P(f_t) with the
 // stretched-exponential tail, the angular cumulative against sin^(d-1), the sliding fraction,
 // and the distance of P_mu(u) from the scaling collapse. Several packings are superposed; every
-// fitted number carries an error from the spread between packings (jackknife) or, with fewer
-// than three packings, from a bootstrap over contacts. Definitions (F1)-(F14):
+// fitted number carries an error from the spread between packings (jackknife) or, for a single
+// packing, from a bootstrap over contacts. Definitions (F1)-(F14):
 // docs/force-statistics.md.
 #pragma once
 
@@ -85,7 +85,7 @@ struct ForceFits {
   Estimate kappa;                 ///< <f_n'> / <f_t'>, forces over each packing's <F_n> (F9)
   Estimate small_ratio_slope;     ///< d ln P / d ln u for kappa u <= small_ratio_max (F8)
   Estimate large_ratio_slope;     ///< for kappa u >= large_ratio_min, u <= (1 - excl) mu
-  Estimate sliding_peak;          ///< u of the densest fine bin in [mu/2, 3mu/2] (0 < mu < inf)
+  Estimate sliding_peak;          ///< u of the peak at the Coulomb limit (0 < mu < inf), if there is one
   Estimate tail_decay;            ///< b of P(f, theta)/g = A exp(-b f), f > tail_min (F12)
   Estimate tail_a;                ///< a = b^2 (the paper's a exp(-sqrt(a) f))
   Estimate tail_amplitude;        ///< A (= a if the law holds)
@@ -99,12 +99,13 @@ struct ForceFits {
 struct ForceStatistics {
   ForceDistributions distributions;
   ForceFits fits;
-  std::string error_method;  ///< "jackknife over N packings" or "bootstrap over contacts (B resamples)"
+  std::string error_method;  ///< "jackknife over N packings" (N >= 2) or "bootstrap over contacts (B resamples)"
   std::size_t packings = 0;
 };
 
 /// Superposes the packings' samples (each normalised by its own scales: `scales` one per
-/// packing, or empty for the sample means) and fits everything, with errors.
+/// packing, or empty for the sample means) and fits everything, with errors: jackknife over
+/// packings for two or more, bootstrap over contacts for one.
 ForceStatistics force_statistics(const std::vector<ForceSample>& packings, const ForceStatisticsSettings& s,
                                  const std::vector<ForceScales>& scales = {});
 
