@@ -11,11 +11,17 @@ endif()
 option(GRANJAM_OPENMP "Parallel force, gather and integration loops with OpenMP" ON)
 option(GRANJAM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRANJAM_NATIVE "Optimise for the build machine's processor (-march=native)" ON)
+option(GRANJAM_MPI "granjam sweep distributed with MPI when an MPI library is found" ON)
 
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(SQLite3 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+if(GRANJAM_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
 if(GRANJAM_OPENMP)
   find_package(OpenMP REQUIRED)
 endif()
@@ -64,11 +70,13 @@ add_library(granjam_core
   src/granjam/analysis/fits.cpp
   src/granjam/analysis/force_statistics.cpp
   src/granjam/io/csv_table.cpp
+  src/granjam/campaign/campaign_file.cpp
+  src/granjam/campaign/unit_index.cpp
 )
 target_include_directories(granjam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(granjam_core PUBLIC fmt::fmt PRIVATE granjam_warnings)
 target_include_directories(granjam_core PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(granjam_core PRIVATE ${HDF5_C_LIBRARIES})
+target_link_libraries(granjam_core PRIVATE ${HDF5_C_LIBRARIES} SQLite::SQLite3 tomlplusplus::tomlplusplus)
 if(GRANJAM_OPENMP)
   target_link_libraries(granjam_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
@@ -85,11 +93,20 @@ add_executable(granjam
   apps/granjam/cmd_info.cpp
   apps/granjam/cmd_analyze.cpp
   apps/granjam/cmd_reproduce.cpp
+  apps/granjam/cmd_sweep.cpp
   apps/granjam/cmd_theory.cpp
 )
 target_link_libraries(granjam PRIVATE granjam_core CLI11::CLI11 nlohmann_json::nlohmann_json granjam_warnings)
 # granjam reproduce runs scripts/reproduce/main.py from the source tree (or --scripts DIR).
 target_compile_definitions(granjam PRIVATE GRANJAM_SCRIPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scripts")
+# granjam sweep hands out units over MPI when started by mpirun (docs/campaigns.md).
+if(MPI_CXX_FOUND)
+  target_link_libraries(granjam PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(granjam PRIVATE GRANJAM_HAVE_MPI=1)
+  message(STATUS "granjam sweep: MPI found (${MPI_CXX_LIBRARY_VERSION_STRING})")
+else()
+  message(STATUS "granjam sweep: no MPI, serial only")
+endif()
 install(TARGETS granjam granjam_core)
 
 if(GRANJAM_BUILD_TESTS)

@@ -52,3 +52,6 @@ set_tests_properties(reproduce_smoke PROPERTIES LABELS physics SKIP_RETURN_CODE 
 # The paper's Figures 1-4 from granjam analyze output (scripts/figures, /usr/bin/python3 with numpy and matplotlib; about 30 s).
 add_test(NAME figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_figures.sh $<TARGET_FILE:granjam>)
 set_tests_properties(figures PROPERTIES LABELS physics SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
+# granjam sweep: campaign files, serial and mpirun runs, kill -9 and rerun (about a minute).
+add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:granjam>)
+set_tests_properties(cli_sweep PROPERTIES LABELS cli TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)

@@ -19,6 +19,7 @@
 #include "granjam/analysis/contact_network.hpp"
 #include "granjam/analysis/force_statistics.hpp"
 #include "granjam/analysis/network_statistics.hpp"
+#include "granjam/campaign/unit_index.hpp"
 #include "granjam/io/atomic_file.hpp"
 #include "granjam/io/csv_table.hpp"
 #include "granjam/io/packing_file.hpp"
@@ -105,6 +106,30 @@ void validate(const AnalyzeOptions& o) {
   }
   for (const std::string& path : o.inputs)
     if (!fs::is_regular_file(path, ec)) throw InputError(path, fmt::format("packing file '{}' does not exist", path));
+}
+
+/// The packing files of the inputs: a file as given; a campaign directory of granjam sweep
+/// (DIR/index.sqlite) as the packings of its done units, in campaign order.
+std::vector<std::string> expand_campaigns(const std::vector<std::string>& inputs) {
+  std::vector<std::string> files;
+  for (const std::string& in : inputs) {
+    const fs::path db = fs::path(in) / "index.sqlite";
+    std::error_code ec;
+    if (!fs::is_directory(in, ec)) {
+      files.push_back(in);
+      continue;
+    }
+    if (!fs::is_regular_file(db, ec))
+      throw InputError(in, fmt::format("'{}' is a directory but not a campaign directory (no index.sqlite)", in));
+    std::size_t done = 0;
+    for (const campaign::UnitRecord& u : campaign::UnitIndex(db.string()).units())
+      if (u.status == campaign::UnitStatus::done) {
+        files.push_back((fs::path(in) / "units" / (u.name + ".h5")).string());
+        ++done;
+      }
+    if (done == 0) throw InputError(in, fmt::format("campaign directory '{}' has no done units yet", in));
+  }
+  return files;
 }
 
 /// Packings sorted into groups of equal mu, in increasing mu (inf last).
@@ -467,7 +492,10 @@ void register_analyze(CLI::App& app) {
   auto o = std::make_shared<AnalyzeOptions>();
   auto* cmd = app.add_subcommand("analyze", "Force statistics of packing files superposed per mu (kappa, P_mu(u), "
                                             "P(f_t, f_n), P(f, theta)/g, P(f_n), P(f_t), S) beside the theory");
-  cmd->add_option("packings", o->inputs, "granjam packing files (HDF5), one dimension")->required();
+  cmd->add_option("packings", o->inputs,
+                  "granjam packing files (HDF5) or campaign directories of granjam sweep (their done units), one "
+                  "dimension")
+      ->required();
   cmd->add_option("--out", o->out, "directory for the CSV tables and summary.json (created)")->required();
   cmd->add_flag("--json", o->json, "print summary.json on stdout");
   cmd->add_option("--force-threshold", o->force_threshold, "a contact bears force when F_n > EPS <F_n>")
@@ -488,6 +516,7 @@ void register_analyze(CLI::App& app) {
   cmd->add_option("--angle-bins", o->angle_bins, "theta bins of P(f, theta)/g(theta) on [0, pi/2]")->capture_default_str();
   cmd->add_option("--ratio-bins", o->ratio_bins_per_decade, "bins per decade of P_mu(u)")->capture_default_str();
   cmd->callback([o] {
+    o->inputs = expand_campaigns(o->inputs);
     validate(*o);
     int dim = 0;
     for (const std::string& path : o->inputs) {

@@ -63,6 +63,7 @@ struct PackOptions {
   double checkpoint_every = 300.0;
   bool resume = false;
   bool keep_ladder = false;
+  bool check = false;
 
   std::string checkpoint_path() const { return checkpoint.value_or(output + ".checkpoint"); }
   std::string rung_path(std::size_t k) const { return fmt::format("{}.rung{}.h5", output, k); }
@@ -253,6 +254,7 @@ template <int D>
 void run(const PackOptions& o) {
   const Material m = o.material.material();
   const PackProtocolSettings s = validated_settings(o, m);
+  if (o.check) return;  // --check: every option is valid, nothing more
   ProgressReporter report(o);
   const std::string checkpoint_path = o.checkpoint_path();
 
@@ -437,6 +439,7 @@ void register_pack(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--resume", o->resume, "continue from the checkpoint (same options as the killed run)");
   cmd->add_flag("--keep-ladder", o->keep_ladder, "keep every static packing of the --jamming ladder (OUTPUT.rungK.h5)");
+  cmd->add_flag("--check", o->check, "check every option and exit: nothing is computed or written");
   cmd->callback([o] {
     apply_threads(o->threads);
     with_dimension(o->dim, [&](auto d) { run<d()>(*o); });

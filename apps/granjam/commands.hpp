@@ -13,6 +13,7 @@ void register_pack(CLI::App& app);
 void register_info(CLI::App& app);
 void register_analyze(CLI::App& app);
 void register_reproduce(CLI::App& app);
+void register_sweep(CLI::App& app);
 void register_theory(CLI::App& app);
 
 }  // namespace granjam::cli

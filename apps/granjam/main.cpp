@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   granjam::cli::register_info(app);
   granjam::cli::register_analyze(app);
   granjam::cli::register_reproduce(app);
+  granjam::cli::register_sweep(app);
   granjam::cli::register_theory(app);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,167 @@
+#!/usr/bin/env bash
+# granjam sweep (docs/campaigns.md): bad campaign files exit 2 naming file, line and key, with
+# nothing written; a serial campaign; the same campaign under mpirun -np 3 gives the same bits,
+# every unit done exactly once; kill -9 at random moments (the whole job, and one MPI rank), then
+# rerun: the packings equal the uninterrupted campaign's bit for bit; failed units are recorded
+# and --retry-failed reruns them; a directory made with other settings is refused without --force.
+# Usage: test_sweep.sh PATH/TO/granjam
+set -u
+granjam=$1
+passed=0
+failed=0
+out=$(mktemp)
+err=$(mktemp)
+work=$(mktemp -d)
+trap 'rm -rf "$out" "$err" "$work"' EXIT
+source "$(dirname "$0")/cli_lib.sh"
+python=/usr/bin/python3
+
+# campaign NAME OUTPUT [EXTRA TOML LINES for [pack]]: a 4-unit campaign file.
+campaign() {
+  cat >"$work/$1.toml" <<TOML
+[campaign]
+output = "$2"
+checkpoint_every = 0.2
+
+[grid]
+mu = [0.3, "inf"]
+seed = [1, 2]
+
+[pack]
+n = 150
+pressure = 1e6
+inertial_number = 1e-3
+threads = 1
+${3:-}
+TOML
+}
+
+# --- bad campaign files
+bad() {  # bad NAME NEEDLE CONTENT
+  printf '%s\n' "$3" >"$work/$1.toml"
+  expect_error 2 "$2" sweep "$work/$1.toml"
+}
+bad syntax "syntax.toml:3" $'[campaign]\noutput = "x"\n[grid\nmu = [1]'
+bad unknown_key "unknown_key.toml:5: unknown key 'friction'" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3]\nfriction = [1]'
+bad unknown_table "unknown table or key 'grids'" $'[campaign]\noutput = "x"\n[grids]\nmu = [0.3]'
+bad both "key 'mu': in both [grid] and [pack]" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3]\n[pack]\nmu = 0.5'
+bad empty "key 'seed': a [grid] entry must be a non-empty list" $'[campaign]\noutput = "x"\n[grid]\nseed = []'
+bad range "range.toml:4: key 'mu'" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3, -1]\n[pack]\npressure = 1e6\nn = 150'
+bad phi "phi.toml:6: key 'phi_init'" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3]\n[pack]\nphi_init = 0.9\npressure = 1e6'
+bad reserved "key 'output': set by granjam sweep itself" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3]\n[pack]\noutput = "y.h5"'
+bad no_output "needs output" $'[campaign]\ncheckpoint_every = 5\n[grid]\nmu = [0.3]'
+expect_error 2 "missing.toml" sweep "$work/missing.toml"
+expect_error 2 "--status" sweep --status "$work"
+if ls "$work" | grep -q -v '\.toml$'; then fail "bad campaigns left $(ls "$work" | grep -v '\.toml$')"; else passed=$((passed + 1)); fi
+
+# --- the reference: one process, uninterrupted
+campaign ref ref
+if "$granjam" sweep "$work/ref.toml" --quiet && [ "$(ls "$work/ref/units/"*.h5 | wc -l)" -eq 4 ] &&
+  "$granjam" sweep --status "$work/ref" --json >"$out" && $python -c '
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["done"] == 4 and j["total"] == 4 and j["failed"] == 0, j
+assert all(u["completions"] == 1 and u["attempts"] == 1 and u["z"] > 3 for u in j["units"]), j["units"]
+assert [u["name"] for u in j["units"]] == ["mu0.3_seed1", "mu0.3_seed2", "muinf_seed1", "muinf_seed2"]
+' "$out"; then
+  passed=$((passed + 1))
+else
+  fail "serial campaign: $(cat "$out" | head -c 300)"
+fi
+same_as_ref() {  # same_as_ref DIR WHAT
+  local f ok=1
+  for f in "$work/ref/units/"*.h5; do
+    cmp -s "$f" "$1/units/$(basename "$f")" || { ok=0; fail "$2: $(basename "$f") differs from the uninterrupted run"; }
+  done
+  [ "$ok" -eq 1 ] && passed=$((passed + 1))
+}
+done_once() {  # done_once DIR WHAT: every unit done, exactly one completion each
+  "$granjam" sweep --status "$1" --json >"$out" && $python -c '
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["done"] == 4 and all(u["completions"] == 1 for u in j["units"]), [(u["name"], u["status"], u["completions"]) for u in j["units"]]
+' "$out" && passed=$((passed + 1)) || fail "$2: not every unit done exactly once: $(head -c 400 "$out")"
+}
+
+# --- a second coordinator on the same directory is refused
+campaign lock lockdir
+"$granjam" sweep "$work/lock.toml" --quiet &
+pid=$!
+sleep 0.5
+expect_error 2 "in use by another granjam sweep" sweep "$work/lock.toml"
+wait "$pid"
+
+# --- kill -9 the whole (serial) job at random moments, then finish: the same bits
+campaign killed killed
+for k in 1 2 3; do
+  "$granjam" sweep "$work/killed.toml" --quiet &
+  pid=$!
+  sleep "$($python -c 'import random; print(round(random.uniform(0.5, 3.0), 2))')"
+  kill -KILL "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+done
+"$granjam" sweep "$work/killed.toml" --quiet || fail "the rerun after kills exited $?"
+same_as_ref "$work/killed" "kill -9 and rerun"
+done_once "$work/killed" "kill -9 and rerun"
+# The kills did interrupt units (started more often than the 4 units).
+$python -c '
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert sum(u["attempts"] for u in j["units"]) > 4, [(u["name"], u["attempts"]) for u in j["units"]]
+' "$out" && passed=$((passed + 1)) || fail "no unit was interrupted by the kills"
+
+# --- MPI: the same campaign on 3 ranks, and one rank killed
+if command -v mpirun >/dev/null && "$granjam" sweep --help | grep -q . && [ -n "$(ldd "$granjam" | grep -i libmpi)" ]; then
+  mpi=(mpirun -np 3 --oversubscribe)
+  [ "$(id -u)" -eq 0 ] && mpi+=(--allow-run-as-root)
+  campaign mpi mpi
+  if "${mpi[@]}" "$granjam" sweep "$work/mpi.toml" --quiet >/dev/null 2>"$err"; then
+    same_as_ref "$work/mpi" "mpirun -np 3"
+    done_once "$work/mpi" "mpirun -np 3"
+  else
+    fail "mpirun sweep: $(tail -3 "$err")"
+  fi
+  campaign mpikill mpikill
+  "${mpi[@]}" "$granjam" sweep "$work/mpikill.toml" --quiet >/dev/null 2>&1 &
+  pid=$!
+  sleep 2.5
+  # One worker rank (the newest granjam of this campaign) killed: mpirun ends the job.
+  victim=$(pgrep -n -f "granjam sweep $work/mpikill.toml")
+  [ -n "$victim" ] && kill -KILL "$victim"
+  wait "$pid" 2>/dev/null
+  "${mpi[@]}" "$granjam" sweep "$work/mpikill.toml" --quiet >/dev/null 2>&1 || fail "mpirun rerun after a killed rank exited $?"
+  same_as_ref "$work/mpikill" "one rank killed and rerun"
+  done_once "$work/mpikill" "one rank killed and rerun"
+else
+  echo "test_sweep: granjam was built without MPI: the mpirun checks are skipped"
+fi
+
+# --- other settings in the same directory: refused, unless --force
+campaign other ref "restitution = 0.7"
+expect_error 2 "made with other settings" sweep "$work/other.toml"
+
+# --- failed units are recorded, the campaign goes on, --retry-failed reruns them
+cat >"$work/fails.toml" <<TOML
+[campaign]
+output = "fails"
+[grid]
+max_steps = [20, 200000000]
+[pack]
+n = 150
+pressure = 1e6
+inertial_number = 1e-3
+threads = 1
+TOML
+"$granjam" sweep "$work/fails.toml" --quiet 2>"$err"
+rc=$?
+if [ "$rc" -eq 4 ] && "$granjam" sweep --status "$work/fails" >"$out" && grep -q "failed: max_steps20" "$out" &&
+  grep -q "1 done, 0 running, 0 pending, 1 failed" "$out"; then
+  passed=$((passed + 1))
+else
+  fail "failing unit: exit $rc, $(cat "$out" "$err" | head -c 400)"
+fi
+"$granjam" sweep "$work/fails.toml" --retry-failed 2>"$err" >/dev/null
+if grep -q "1 failed unit(s) will be retried" "$err"; then passed=$((passed + 1)); else fail "--retry-failed: $(cat "$err")"; fi
+
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
