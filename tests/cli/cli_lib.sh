@@ -1,5 +1,12 @@
-# Shared by the CLI contract scripts (sourced): counters, fail, expect_error. The caller sets
-# granjam, out, err, passed and failed.
+# Shared by the CLI contract scripts (sourced after `set -u; granjam=$1`): the counters, scratch
+# files out and err, a scratch directory work (all removed on exit), fail and expect_error.
+python=/usr/bin/python3
+passed=0
+failed=0
+out=$(mktemp)
+err=$(mktemp)
+work=$(mktemp -d)
+trap 'rm -rf "$out" "$err" "$work"' EXIT
 
 fail() { echo "FAIL: $*"; failed=$((failed + 1)); }
 

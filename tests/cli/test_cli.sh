@@ -6,13 +6,6 @@
 # Usage: test_cli.sh PATH/TO/granjam
 set -u
 granjam=$1
-python=/usr/bin/python3
-passed=0
-failed=0
-out=$(mktemp)
-err=$(mktemp)
-trap 'rm -f "$out" "$err"' EXIT
-
 source "$(dirname "$0")/cli_lib.sh"
 
 expect_error 2 "--radius" impact --radius -1
@@ -180,7 +173,7 @@ if "$granjam" info "$cache/bad.h5" >/dev/null 2>"$err"; then passed=$((passed + 
 rm -rf "$cache"
 
 # pack: bad input is refused before any work, naming the option.
-work=$(mktemp -d)
+mkdir -p "$work"
 expect_error 2 "--phi-init" pack --n 300 --pressure 1e5 --phi-init 0.8 -o "$work/p.h5"
 expect_error 2 "--phi-init" pack --dim 2 --n 300 --pressure 1 --phi-init 0.95 -o "$work/p.h5"
 expect_error 2 "--phi-init" pack --n 300 --pressure 1e5 --phi-init 0 -o "$work/p.h5"
@@ -261,7 +254,7 @@ rm -rf "$work"
 
 # theory: the paper's predictions as JSON (exact end points, mu = inf and lambda = inf as "inf",
 # phi null in 2D), tables as arrays and as CSV; bad input names the option.
-work=$(mktemp -d)
+mkdir -p "$work"
 if "$granjam" theory --dim 3 --mu 0 --json >"$out" 2>"$err" &&
   "$python" -c '
 import json, sys

@@ -5,13 +5,6 @@
 # Usage: test_cli_analysis.sh PATH/TO/granjam
 set -u
 granjam=$1
-python=/usr/bin/python3
-passed=0
-failed=0
-out=$(mktemp)
-err=$(mktemp)
-work=$(mktemp -d)
-trap 'rm -rf "$out" "$err" "$work"' EXIT
 source "$(dirname "$0")/cli_lib.sh"
 
 # Three small packings: two at mu = 0.3, one at mu = inf (3D), one 2D.

@@ -7,14 +7,7 @@
 # Usage: test_sweep.sh PATH/TO/granjam
 set -u
 granjam=$1
-passed=0
-failed=0
-out=$(mktemp)
-err=$(mktemp)
-work=$(mktemp -d)
-trap 'rm -rf "$out" "$err" "$work"' EXIT
 source "$(dirname "$0")/cli_lib.sh"
-python=/usr/bin/python3
 
 # campaign NAME OUTPUT [EXTRA TOML LINES for [pack]]: a 4-unit campaign file.
 campaign() {
