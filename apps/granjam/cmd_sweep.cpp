@@ -85,7 +85,7 @@ bool pack_key(const std::string& key, bool& is_flag) {
   register_pack(app);
   const CLI::Option* o = app.get_subcommand("pack")->get_option_no_throw(option_of(key));
   if (!o) return false;
-  is_flag = o->get_type_size_max() == 0;
+  is_flag = o->get_items_expected_max() == 0;  // a flag takes no value
   return true;
 }
 

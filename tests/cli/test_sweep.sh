@@ -41,6 +41,7 @@ bad both "key 'mu': in both [grid] and [pack]" $'[campaign]\noutput = "x"\n[grid
 bad empty "key 'seed': a [grid] entry must be a non-empty list" $'[campaign]\noutput = "x"\n[grid]\nseed = []'
 bad range "range.toml:4: key 'mu'" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3, -1]\n[pack]\npressure = 1e6\nn = 150'
 bad phi "phi.toml:6: key 'phi_init'" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3]\n[pack]\nphi_init = 0.9\npressure = 1e6'
+bad flag "flag.toml:6: key 'jamming': must be true or false" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3]\n[pack]\njamming = 1'
 bad reserved "key 'output': set by granjam sweep itself" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3]\n[pack]\noutput = "y.h5"'
 bad no_output "needs output" $'[campaign]\ncheckpoint_every = 5\n[grid]\nmu = [0.3]'
 expect_error 2 "missing.toml" sweep "$work/missing.toml"
