@@ -31,6 +31,7 @@ struct ReproduceOptions {
   std::string scripts = GRANJAM_SCRIPTS_DIR;
   std::string python = "/usr/bin/python3";
   bool no_figures = false, dry_run = false, quiet = false;
+  std::vector<std::string> campaigns;
 };
 
 void run(const ReproduceOptions& o) {
@@ -58,6 +59,11 @@ void run(const ReproduceOptions& o) {
   if (o.no_figures) args.push_back("--no-figures");
   if (o.dry_run) args.push_back("--dry-run");
   if (o.quiet) args.push_back("--quiet");
+  for (const std::string& c : o.campaigns) {
+    if (!fs::is_regular_file(fs::path(c) / "index.sqlite", ec))
+      throw InputError("--campaign", fmt::format("'{}' is not a campaign directory of granjam sweep (no index.sqlite)", c));
+    args.insert(args.end(), {"--campaign", c});
+  }
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -81,6 +87,10 @@ void register_reproduce(CLI::App& app) {
   cmd->add_option("--scripts", o->scripts, "granjam's scripts directory")->capture_default_str();
   cmd->add_option("--python", o->python, "Python with numpy and matplotlib")->capture_default_str();
   cmd->add_flag("--no-figures", o->no_figures, "skip the figures");
+  cmd->add_option("--campaign", o->campaigns,
+                  "campaign directories of granjam sweep whose done units are the packings (the recipe is then not "
+                  "run)")
+      ->type_name("DIR");
   cmd->add_flag("--dry-run", o->dry_run, "list the packings of the recipe and exit");
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
   cmd->callback([o] { run(*o); });

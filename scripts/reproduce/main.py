@@ -34,6 +34,9 @@ def parse(argv):
     p.add_argument("--no-figures", action="store_true", help="skip the figures (no matplotlib needed)")
     p.add_argument("--dry-run", action="store_true", help="list the packings and exit")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.add_argument("--campaign", action="append", default=[],
+                   help="a granjam sweep campaign directory whose done units are the packings (repeatable; "
+                        "the recipe is then not run)")
     a = p.parse_args(argv)
     if a.scale not in recipes.RECIPES:
         fail("--scale", f"must be one of {', '.join(recipes.RECIPES)} (got '{a.scale}')")
@@ -48,6 +51,9 @@ def parse(argv):
     parent = os.path.dirname(os.path.abspath(a.out))
     if not os.path.exists(a.out) and not (os.path.isdir(parent) and os.access(parent, os.W_OK)):
         fail("--out", f"cannot create '{a.out}': directory '{parent}' does not exist or is not writable")
+    for c in a.campaign:
+        if not os.path.isfile(os.path.join(c, "index.sqlite")):
+            fail("--campaign", f"'{c}' is not a campaign directory of granjam sweep (no index.sqlite)")
     if not a.no_figures and not a.dry_run:
         try:
             import matplotlib  # noqa: F401
@@ -91,18 +97,30 @@ def main(argv):
             print(j["tag"], " ".join(j["args"]))
         return 0
     os.makedirs(a.out, exist_ok=True)
-    with open(os.path.join(a.out, "recipe.json.tmp"), "w") as f:
-        json.dump(recipe, f, indent=2)
-    os.replace(os.path.join(a.out, "recipe.json.tmp"), os.path.join(a.out, "recipe.json"))
     start = time.monotonic()
-    failures = runner.run_packings(a.granjam, a.out, jobs, a.jobs, a.threads, a.quiet)
-    results = runner.load_pack_results(a.out, jobs)
-    analyses = runner.run_analyses(a.granjam, a.out, jobs, failures, a.quiet)
+    if a.campaign:
+        # The packings come from campaigns of granjam sweep (e.g. made on a cluster).
+        failures = {}
+        groups = runner.groups_of_campaigns(a.campaign)
+        title = "granjam reproduce --campaign " + " ".join(a.campaign)
+        source = report.campaign_lines(a.campaign, groups)
+        made = sum(len(f) for f in groups.values())
+    else:
+        with open(os.path.join(a.out, "recipe.json.tmp"), "w") as f:
+            json.dump(recipe, f, indent=2)
+        os.replace(os.path.join(a.out, "recipe.json.tmp"), os.path.join(a.out, "recipe.json"))
+        failures = runner.run_packings(a.granjam, a.out, jobs, a.jobs, a.threads, a.quiet)
+        results = runner.load_pack_results(a.out, jobs)
+        groups = runner.groups_of_jobs(a.out, jobs)
+        title = f"granjam reproduce --scale {recipe['name']}"
+        source = report.recipe_lines(recipe, jobs, results)
+        made = len(results)
+    analyses = runner.run_analyses(a.granjam, a.out, groups, failures, a.quiet)
     figures = [] if a.no_figures else make_figures(a, analyses, failures, a.quiet)
     path = os.path.join(a.out, "report.md")
-    report.write_report(path, recipe, jobs, results, failures, analyses, figures, a.granjam, time.monotonic() - start)
+    report.write_report(path, title, source, failures, analyses, figures, a.granjam, time.monotonic() - start)
     if not a.quiet:
-        print(f"reproduce: {path} ({len(results)} of {len(jobs)} packings, {len(figures)} figures, "
+        print(f"reproduce: {path} ({made} packings, {len(figures)} figures, "
               f"{(time.monotonic() - start) / 60:.1f} min)", file=sys.stderr)
     return 4 if failures else 0
 

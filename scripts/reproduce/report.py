@@ -41,31 +41,21 @@ def est(entry):
     return entry.get("value"), entry.get("error")
 
 
-def mean_error(values):
-    v = np.array([x for x in values if x is not None and not math.isnan(x)], dtype=float)
-    if len(v) == 0:
-        return None, None
-    return float(v.mean()), (float(v.std(ddof=1) / math.sqrt(len(v))) if len(v) > 1 else None)
-
-
 def theory(granjam, dim, kappa, mu):
     out = subprocess.run([granjam, "theory", "--dim", str(dim), "--kappa", repr(kappa), "--mu",
                           "inf" if math.isinf(mu) else repr(mu), "--json"], check=True, capture_output=True, text=True)
     return json.loads(out.stdout)
 
 
-def jamming_points(jobs, results, group):
-    """z_c and phi_c (pack's extrapolation to p -> 0) per mu of one group: mean and standard error over seeds."""
-    by_mu = {}
-    for j in jobs:
-        if group in j["groups"] and j["tag"] in results and j["protocol"] == "jamming":
-            r = results[j["tag"]]
-            by_mu.setdefault(mu_value(j["mu"]), []).append(r)
+def jamming_points(summary):
+    """z_c and phi_c (pack's extrapolation to p -> 0, from the packing files) per mu of one analysis:
+    the group's mean and standard error over its packings (summary.json)."""
     points = {}
-    for mu, rs in sorted(by_mu.items()):
-        points[mu] = {"z_c": mean_error([r.get("z_c") for r in rs]), "phi_c": mean_error([r.get("phi_c") for r in rs]),
-                      "seeds": len(rs)}
-    return points
+    for g in summary["groups"]:
+        zc, pc = g.get("z_c") or {}, g.get("phi_c") or {}
+        points[mu_value(g["mu"])] = {"z_c": (zc.get("value"), zc.get("error")),
+                                     "phi_c": (pc.get("value"), pc.get("error")), "seeds": len(g["packings"])}
+    return dict(sorted(points.items()))
 
 
 def power_law_exponent(x, y, yerr):
@@ -111,10 +101,9 @@ def exponents(points, dim):
     return out
 
 
-def write_report(path, recipe, jobs, results, failures, analyses, figures, granjam, wall_seconds):
-    lines = [f"# granjam reproduce --scale {recipe['name']}", ""]
-    lines += [f"Budget: {recipe['budget']}. Wall time of this run: {wall_seconds / 60:.1f} min "
-              f"(packings made earlier and reused are not counted).", ""]
+def recipe_lines(recipe, jobs, results):
+    """The recipe as run: its table and how many packings are done."""
+    lines = [f"Budget: {recipe['budget']}.", ""]
     lines += ["## Recipe", "", "| dim | N | protocol | mu | phi_i | seeds | pack options |", "|---|---|---|---|---|---|---|"]
     for s in recipe["series"]:
         target = "jamming ladder" if s["protocol"] == "jamming" else "pressure " + ", ".join(s["pressures"])
@@ -125,6 +114,22 @@ def write_report(path, recipe, jobs, results, failures, analyses, figures, granj
         lines.append(f"| {fs['dim']} | {', '.join(map(str, fs['ns']))} | jamming ladder (finite size) | "
                      f"{', '.join(fs['mus'])} | {fs['phi']} | {len(fs['seeds'])} | {' '.join(fs['options']) or 'defaults'} |")
     lines += ["", f"{len(results)} of {len(jobs)} packings done."]
+    return lines
+
+
+def campaign_lines(campaigns, series):
+    lines = ["## Packings", "", "From the campaign directories of `granjam sweep` (their done units), "
+             "grouped into series by dimension, protocol, N and phi_i:", ""]
+    lines += [f"- `{c}`" for c in campaigns]
+    lines += ["", "| series | packings |", "|---|---|"]
+    lines += [f"| {name} | {len(files)} |" for name, files in sorted(series.items())]
+    return lines
+
+
+def write_report(path, title, source_lines, failures, analyses, figures, granjam, wall_seconds):
+    lines = [f"# {title}", "", f"Wall time of this run: {wall_seconds / 60:.1f} min (packings made earlier and "
+             "reused are not counted).", ""]
+    lines += source_lines
     if failures:
         lines += ["", "Failures (packing logs are in packings/):", ""]
         lines += [f"- `{tag}`: {msg}" for tag, msg in sorted(failures.items())]
@@ -171,7 +176,7 @@ def write_report(path, recipe, jobs, results, failures, analyses, figures, granj
             summary = json.load(f)
         dim = summary["dim"]
         kappa = summary["kappa_inf"]["value"]
-        points = jamming_points(jobs, results, group)
+        points = jamming_points(summary)
         lines += [f"### z_c(mu) and S(mu): {group} (kappa_inf = {kappa:.3f}, {summary['kappa_inf']['source']})", ""]
         eps_text = " / ".join(f"{t:g}" for t in summary["settings"]["sliding_tolerances"])
         lines += [f"S measured for eps_s = {eps_text}; n_m and the margin use the first.", ""]
@@ -203,7 +208,9 @@ def write_report(path, recipe, jobs, results, failures, analyses, figures, granj
     if fs_groups:
         lines += ["### Finite size: z_c and phi_c against N", "", "| N | mu | seeds | z_c | phi_c |", "|---|---|---|---|---|"]
         for group in fs_groups:
-            for mu, p in jamming_points(jobs, results, group).items():
+            with open(os.path.join(analyses[group], "summary.json")) as f:
+                fs_summary = json.load(f)
+            for mu, p in jamming_points(fs_summary).items():
                 lines.append(f"| {group.split('_n')[1]} | {'inf' if math.isinf(mu) else f'{mu:g}'} | {p['seeds']} | "
                              f"{fmt(*p['z_c'])} | {fmt(*p['phi_c'], digits=4)} |")
         lines.append("")

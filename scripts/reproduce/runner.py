@@ -112,15 +112,50 @@ def load_pack_results(outdir, jobs):
     return results
 
 
-def run_analyses(granjam, outdir, jobs, failures, quiet=False):
-    """`granjam analyze` for every group of done packings, into DIR/analysis/GROUP; an analysis newer
-    than all its packings and than the granjam executable is kept. A failed analysis goes into
-    `failures` and the others go on. Returns {group: analysis directory}."""
+def groups_of_jobs(outdir, jobs):
+    """{series: packing files} of the done packings of a recipe."""
     groups = {}
     for j in jobs:
         if is_done(outdir, j):
             for g in j["groups"]:
                 groups.setdefault(g, []).append(packing_path(outdir, j))
+    return groups
+
+
+def groups_of_campaigns(campaigns):
+    """{series: packing files} of the done units of `granjam sweep` campaign directories, grouped by
+    dimension, protocol (jamming, or the target pressure), N when a series mixes several, and phi_i,
+    read from the packing files' attributes."""
+    import sqlite3
+
+    import h5py
+    keyed = {}
+    for c in campaigns:
+        db = sqlite3.connect(f"file:{os.path.join(c, 'index.sqlite')}?mode=ro", uri=True)
+        names = [r[0] for r in db.execute("SELECT name FROM units WHERE status = 'done' ORDER BY position")]
+        db.close()
+        for name in names:
+            path = os.path.join(c, "units", name + ".h5")
+            with h5py.File(path, "r") as f:
+                a = f.attrs
+                protocol = a["protocol"].decode() if isinstance(a["protocol"], bytes) else str(a["protocol"])
+                target = "" if protocol == "jamming" else f"_p{float(a['target_pressure']):g}"
+                key = (int(a["dim"]), target, float(a["phi_init"]))
+                keyed.setdefault(key, []).append((int(a["n"]), path))
+    groups = {}
+    for (dim, target, phi), members in keyed.items():
+        ns = sorted({n for n, _ in members})
+        for n in ns:
+            size = f"_n{n}" if len(ns) > 1 else ""
+            name = f"d{dim}{target}{size}_phi{phi:.2f}" if not target else f"d{dim}{target}{size}"
+            groups.setdefault(name, []).extend(p for m, p in members if m == n)
+    return groups
+
+
+def run_analyses(granjam, outdir, groups, failures, quiet=False):
+    """`granjam analyze` for every series {name: packing files}, into DIR/analysis/NAME; an analysis
+    newer than all its packings and than the granjam executable is kept. A failed analysis goes into
+    `failures` and the others go on. Returns {name: analysis directory}."""
     dirs = {}
     os.makedirs(os.path.join(outdir, "analysis"), exist_ok=True)
     for group, files in sorted(groups.items()):

@@ -130,6 +130,16 @@ else
   echo "test_sweep: granjam was built without MPI: the mpirun checks are skipped"
 fi
 
+# --- granjam analyze and granjam reproduce read campaign directories
+if "$granjam" analyze "$work/ref" --out "$work/an" >/dev/null && grep -q '"z_c"' "$work/an/summary.json" &&
+  "$granjam" reproduce --campaign "$work/ref" --out "$work/rc" --no-figures --quiet &&
+  grep -q "| kappa_inf | 3 | d3_p1e+06 |" "$work/rc/report.md" && grep -q "| d3_p1e+06 | 4 |" "$work/rc/report.md"; then
+  passed=$((passed + 1))
+else
+  fail "analyze/reproduce of a campaign directory: $(head -c 300 "$work/rc/report.md" 2>/dev/null)"
+fi
+expect_error 2 "--campaign" reproduce --campaign "$work" --out "$work/rc2"
+
 # --- other settings in the same directory: refused, unless --force
 campaign other ref "restitution = 0.7"
 expect_error 2 "made with other settings" sweep "$work/other.toml"
