@@ -48,7 +48,9 @@ SMOKE = {
          "protocol": "jamming",
          "options": ["--inertial-number", "1e-3", "--size-ratio", "1.4", "--ladder", "2", "4", "8", "--checkpoint-every", "0.5"]},
     ],
-    "finite_size": None,
+    # The finite-size table's path too: N = 100 (shared with the series above) and 150.
+    "finite_size": {"dim": 3, "ns": [100, 150], "mus": ["0"], "phi": "0.55", "seeds": [1],
+                    "options": ["--inertial-number", "1e-3", "--ladder", "2e4", "4e4", "8e4", "--checkpoint-every", "0.5"]},
 }
 
 RECIPES = {"quick": QUICK, "paper": PAPER, "smoke": SMOKE}

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# granjam reproduce end to end on the smoke recipe (docs/reproduce.md): 5 tiny jamming packings
-# (3D and 2D), their analyses, the figures and report.md with the paper-against-measurement table;
+# granjam reproduce end to end on the smoke recipe (docs/reproduce.md): 6 tiny jamming packings
+# (3D and 2D, one more N for the finite-size table), their analyses, the figures and report.md with the paper-against-measurement table;
 # then a second run that must reuse every packing, and a killed run that must resume.
 # Usage: run_reproduce_smoke.sh GRANJAM_BINARY. Exits 77 (skipped) when /usr/bin/python3 lacks
 # numpy or matplotlib. About a minute on 2 cores.
@@ -17,7 +17,7 @@ fail() { echo "FAIL: $*"; status=1; }
 report="$work/r/report.md"
 [ -s "$report" ] || fail "no report.md"
 for needle in "| kappa_inf | 3 |" "| kappa_inf | 2 |" "### z_c(mu) and S(mu): d3_phi0.55" "### z_c(mu) and S(mu): d2_phi0.70" \
-  "stretched exponent of P_0(f_n)" "- alpha: theory 0.667" "5 of 5 packings done" "S measured for eps_s = 0.001 / 1e-06 / 0.01"; do
+  "stretched exponent of P_0(f_n)" "- alpha: theory 0.667" "6 of 6 packings done" "### Finite size: z_c and phi_c against N" "| 150 | 0 | 1 |" "S measured for eps_s = 0.001 / 1e-06 / 0.01"; do
   grep -q -F -- "$needle" "$report" || fail "report lacks '$needle'"
 done
 # Every figure the report shows exists and is not empty.
@@ -30,7 +30,7 @@ while read -r f; do [ -s "$work/r/$f" ] || fail "figure $f missing"; done <"$wor
 # A second run reuses every packing.
 before=$(stat -c %Y "$work/r/packings/"*.h5 | sort | md5sum)
 "$granjam" reproduce --scale smoke --out "$work/r" --jobs 2 2>"$work/log2" || fail "second run exited $?"
-grep -q "5 of 5 packings already done" "$work/log2" || fail "second run did not reuse: $(head -3 "$work/log2")"
+grep -q "6 of 6 packings already done" "$work/log2" || fail "second run did not reuse: $(head -3 "$work/log2")"
 [ "$(stat -c %Y "$work/r/packings/"*.h5 | sort | md5sum)" = "$before" ] || fail "second run rewrote packings"
 
 # A run killed half-way leaves no packing that looks done, and the next run finishes the rest.
@@ -45,9 +45,9 @@ for j in "$work/k/packings/"*.json; do
   [ -s "${j%.json}.h5" ] || fail "$(basename "$j") done without its packing"
 done
 done_before=$(ls "$work/k/packings/"*.json 2>/dev/null | wc -l)
-[ "$done_before" -lt 5 ] || fail "the kill came after every packing was done: nothing was interrupted"
+[ "$done_before" -lt 6 ] || fail "the kill came after every packing was done: nothing was interrupted"
 "$granjam" reproduce --scale smoke --out "$work/k" --jobs 2 --quiet --no-figures || fail "resumed run exited $?"
-[ "$(ls "$work/k/packings/"*.json | wc -l)" -eq 5 ] || fail "resumed run left $(ls "$work/k/packings/"*.json | wc -l) of 5"
+[ "$(ls "$work/k/packings/"*.json | wc -l)" -eq 6 ] || fail "resumed run left $(ls "$work/k/packings/"*.json | wc -l) of 6"
 [ -s "$work/k/report.md" ] || fail "resumed run wrote no report"
 # The interrupted and resumed packings are the uninterrupted run's, bit for bit.
 for f in "$work/r/packings/"*.h5; do
