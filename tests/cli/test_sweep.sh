@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # granjam sweep (docs/campaigns.md): bad campaign files exit 2 naming file, line and key, with
-# nothing written; a serial campaign; the same campaign under mpirun -np 3 gives the same bits,
+# nothing written; a serial campaign; the same campaign under mpirun -np 2 and 3 gives the same bits,
 # every unit done exactly once; kill -9 at random moments (the whole job, and one MPI rank), then
 # rerun: the packings equal the uninterrupted campaign's bit for bit; failed units are recorded
 # and --retry-failed reruns them; a directory made with other settings is refused without --force.
@@ -106,15 +106,18 @@ assert sum(u["attempts"] for u in j["units"]) > 4, [(u["name"], u["attempts"]) f
 
 # --- MPI: the same campaign on 3 ranks, and one rank killed
 if command -v mpirun >/dev/null && "$granjam" sweep --help | grep -q . && [ -n "$(ldd "$granjam" | grep -i libmpi)" ]; then
-  mpi=(mpirun -np 3 --oversubscribe)
-  [ "$(id -u)" -eq 0 ] && mpi+=(--allow-run-as-root)
-  campaign mpi mpi
-  if "${mpi[@]}" "$granjam" sweep "$work/mpi.toml" --quiet >/dev/null 2>"$err"; then
-    same_as_ref "$work/mpi" "mpirun -np 3"
-    done_once "$work/mpi" "mpirun -np 3"
-  else
-    fail "mpirun sweep: $(tail -3 "$err")"
-  fi
+  root=()
+  [ "$(id -u)" -eq 0 ] && root=(--allow-run-as-root)
+  for np in 2 3; do  # one worker, then two sharing the units
+    mpi=(mpirun -np "$np" --oversubscribe "${root[@]}")
+    campaign "mpi$np" "mpi$np"
+    if "${mpi[@]}" "$granjam" sweep "$work/mpi$np.toml" --quiet >/dev/null 2>"$err"; then
+      same_as_ref "$work/mpi$np" "mpirun -np $np"
+      done_once "$work/mpi$np" "mpirun -np $np"
+    else
+      fail "mpirun -np $np sweep: $(tail -3 "$err")"
+    fi
+  done
   campaign mpikill mpikill
   "${mpi[@]}" "$granjam" sweep "$work/mpikill.toml" --quiet >/dev/null 2>&1 &
   pid=$!
