@@ -119,13 +119,15 @@ if command -v mpirun >/dev/null && "$granjam" sweep --help | grep -q . && [ -n "
     fi
   done
   campaign mpikill mpikill
-  "${mpi[@]}" "$granjam" sweep "$work/mpikill.toml" --quiet >/dev/null 2>&1 &
-  pid=$!
-  sleep 2.5
-  # One worker rank (the newest granjam of this campaign) killed: mpirun ends the job.
-  victim=$(pgrep -n -f "granjam sweep $work/mpikill.toml")
-  [ -n "$victim" ] && kill -KILL "$victim"
-  wait "$pid" 2>/dev/null
+  for k in 1 2; do
+    "${mpi[@]}" "$granjam" sweep "$work/mpikill.toml" --quiet >/dev/null 2>&1 &
+    pid=$!
+    sleep "$($python -c 'import random; print(round(random.uniform(1.0, 3.0), 2))')"
+    # One rank (the newest granjam of this campaign, a worker) killed: mpirun ends the job.
+    victim=$(pgrep -n -f "granjam sweep $work/mpikill.toml")
+    [ -n "$victim" ] && kill -KILL "$victim"
+    wait "$pid" 2>/dev/null
+  done
   "${mpi[@]}" "$granjam" sweep "$work/mpikill.toml" --quiet >/dev/null 2>&1 || fail "mpirun rerun after a killed rank exited $?"
   same_as_ref "$work/mpikill" "one rank killed and rerun"
   done_once "$work/mpikill" "one rank killed and rerun"
