@@ -2,6 +2,7 @@
 // HDF5 packing per unit and a SQLite index of every unit, resumable after any kill, and
 // distributed with MPI when started by mpirun (rank 0 hands out units, every other rank packs).
 // docs/campaigns.md.
+#include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -224,7 +225,8 @@ class SweepProgress {
     ++finished_;
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     const double left = static_cast<double>(c.pending + c.running);
-    const double eta = elapsed / static_cast<double>(finished_) * left / 1.0;
+    // Elapsed time per finished unit already counts the workers running side by side.
+    const double eta = elapsed / static_cast<double>(finished_) * left;
     std::cerr << fmt::format("sweep: {} {} in {:.0f} s; done {}, running {}, pending {}, failed {} of {}; about {:.0f} s "
                              "left{}\n",
                              name, o.ok ? "done" : "FAILED (" + o.message + ")", o.metrics.wall_seconds, c.done,
