@@ -12,6 +12,7 @@ option(GRANJAM_OPENMP "Parallel force, gather and integration loops with OpenMP"
 option(GRANJAM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GRANJAM_NATIVE "Optimise for the build machine's processor (-march=native)" ON)
 option(GRANJAM_MPI "granjam sweep distributed with MPI when an MPI library is found" ON)
+option(GRANJAM_PYTHON "The Python module granjam (pybind11) when pybind11 and Python headers are found" ON)
 
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -81,6 +82,8 @@ if(GRANJAM_OPENMP)
   target_link_libraries(granjam_core PUBLIC OpenMP::OpenMP_CXX)
 endif()
 target_compile_definitions(granjam_core PUBLIC GRANJAM_VERSION="${PROJECT_VERSION}")
+# Position-independent, so that the Python module (a shared object) can link it.
+set_target_properties(granjam_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(granjam
   apps/granjam/main.cpp
@@ -108,6 +111,12 @@ else()
   message(STATUS "granjam sweep: no MPI, serial only")
 endif()
 install(TARGETS granjam granjam_core)
+
+# The Python module granjam (python/, docs/python.md); optional: without pybind11 or the Python
+# headers the rest builds as before.
+if(GRANJAM_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(GRANJAM_BUILD_TESTS)
   enable_testing()
