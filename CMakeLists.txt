@@ -60,6 +60,7 @@ add_library(granjam_core
   src/granjam/io/checksum.cpp
   src/granjam/analysis/contact_network.cpp
   src/granjam/analysis/network_statistics.cpp
+  src/granjam/analysis/network_summary.cpp
   src/granjam/setup/grain_sizes.cpp
   src/granjam/protocol/frictionless_gas.cpp
   src/granjam/protocol/jamming_extrapolation.cpp

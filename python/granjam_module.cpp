@@ -23,6 +23,7 @@
 
 #include "granjam/analysis/contact_network.hpp"
 #include "granjam/analysis/network_statistics.hpp"
+#include "granjam/analysis/network_summary.hpp"
 #include "granjam/dynamics/love_weber.hpp"
 #include "granjam/io/packing_file.hpp"
 #include "granjam/theory/force_distributions.hpp"
@@ -109,40 +110,32 @@ py::dict info(const io::Packing<D>& packing, const InfoOptions& o) {
     throw InputError("sliding_tolerance", fmt::format("must lie in [0, 1) (got {})", o.sliding_tolerance));
   const double mu = friction_of(packing.metadata, o.mu);
 
-  // The same calls, in the same order, as apps/granjam/cmd_info.cpp.
+  // The summary granjam info reports (analysis/network_summary.hpp).
   const ContactNetwork<D> net = network_from_packing(packing);
-  const int m = o.rattler_min_contacts.value_or(default_rattler_min_contacts(D, mu));
-  const RattlerAnalysis r = remove_rattlers(net.grain_count(), net.pairs, net.normal_force, o.force_threshold, m);
-  const Tensor<D> sigma = contact_stress(net);
-  const BalanceResiduals residuals = balance_residuals(net, r);
-  const std::optional<double> n_m = mobilised_contacts_per_grain(net, r, mu, o.sliding_tolerance);
-  std::optional<double> bound, margin;
-  if (n_m) {
-    bound = generalised_isostatic_bound(D, *n_m);
-    margin = r.z - *bound;
-  }
+  const NetworkSummary<D> sum = summarize_network(net, mu, o.force_threshold, o.rattler_min_contacts, o.sliding_tolerance);
+  const RattlerAnalysis& r = sum.rattlers;
 
   py::dict d;
   d["dim"] = D;
   d["n"] = net.grain_count();
   d["contacts"] = net.contact_count();
   d["mu"] = mu;
-  d["phi"] = volume_fraction(net);
-  d["pressure"] = trace_over_dim<D>(sigma);
+  d["phi"] = sum.phi;
+  d["pressure"] = sum.pressure;
   d["force_threshold"] = o.force_threshold;
-  d["rattler_min_contacts"] = m;
+  d["rattler_min_contacts"] = r.min_contacts;
   d["z"] = r.z;
   d["rattlers"] = r.rattler_count;
   d["rattler_fraction"] = r.rattler_fraction;
-  d["z_all"] = coordination_all(net);
+  d["z_all"] = sum.z_all;
   d["sliding_tolerance"] = o.sliding_tolerance;
-  d["sliding_fraction"] = optional_float(sliding_fraction(net, r, mu, o.sliding_tolerance));
-  d["n_m"] = optional_float(n_m);
-  d["isostatic_bound"] = optional_float(bound);
-  d["isostatic_margin"] = optional_float(margin);
-  d["kappa"] = optional_float(force_ratio_kappa(net, r));
-  d["force_residual"] = residuals.force;
-  d["torque_residual"] = residuals.torque;
+  d["sliding_fraction"] = optional_float(sum.sliding_fraction);
+  d["n_m"] = optional_float(sum.n_m);
+  d["isostatic_bound"] = optional_float(sum.isostatic_bound);
+  d["isostatic_margin"] = optional_float(sum.isostatic_margin);
+  d["kappa"] = optional_float(sum.kappa);
+  d["force_residual"] = sum.residuals.force;
+  d["torque_residual"] = sum.residuals.torque;
   return d;
 }
 

@@ -19,6 +19,7 @@
 #include "granjam/analysis/contact_network.hpp"
 #include "granjam/analysis/force_statistics.hpp"
 #include "granjam/analysis/network_statistics.hpp"
+#include "granjam/analysis/network_summary.hpp"
 #include "granjam/campaign/unit_index.hpp"
 #include "granjam/io/atomic_file.hpp"
 #include "granjam/io/csv_table.hpp"
@@ -267,19 +268,20 @@ void run(const AnalyzeOptions& o) {
     s.path = path;
     s.mu = packing_friction(path, packing.metadata);
     const ContactNetwork<D> net = network_from_packing(packing);
-    const int m = o.rattler_min_contacts.value_or(default_rattler_min_contacts(D, s.mu));
-    const RattlerAnalysis r = remove_rattlers(net.grain_count(), net.pairs, net.normal_force, o.force_threshold, m);
+    const NetworkSummary<D> sum = summarize_network(net, s.mu, o.force_threshold, o.rattler_min_contacts,
+                                                    tolerances.front());
+    const RattlerAnalysis& r = sum.rattlers;
     s.grains = net.grain_count();
     s.contacts = net.contact_count();
     s.z = r.z;
-    s.z_all = coordination_all(net);
+    s.z_all = sum.z_all;
     s.rattler_fraction = r.rattler_fraction;
-    s.phi = volume_fraction(net);
-    s.pressure = trace_over_dim<D>(contact_stress(net));
-    s.kappa = force_ratio_kappa(net, r);
-    s.n_m = mobilised_contacts_per_grain(net, r, s.mu, tolerances.front());
-    if (s.n_m) s.isostatic_margin = r.z - generalised_isostatic_bound(D, *s.n_m);
-    s.force_residual = balance_residuals(net, r).force;
+    s.phi = sum.phi;
+    s.pressure = sum.pressure;
+    s.kappa = sum.kappa;
+    s.n_m = sum.n_m;
+    s.isostatic_margin = sum.isostatic_margin;
+    s.force_residual = sum.residuals.force;
     if (auto it = packing.metadata.numbers.find("z_c"); it != packing.metadata.numbers.end()) s.z_c = it->second;
     if (auto it = packing.metadata.numbers.find("phi_c"); it != packing.metadata.numbers.end()) s.phi_c = it->second;
     packings.push_back(s);

@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "granjam/analysis/contact_network.hpp"
 #include "granjam/analysis/network_statistics.hpp"
+#include "granjam/analysis/network_summary.hpp"
 #include "granjam/io/packing_file.hpp"
 #include "granjam/util/errors.hpp"
 
@@ -111,29 +112,21 @@ void run(const InfoOptions& o, const InfoSettings& s) {
   }
   const double mu = friction_of(o, packing.metadata);
   const ContactNetwork<D> net = network_from_packing(packing);
-  const int m = s.rattler_min_contacts.value_or(default_rattler_min_contacts(D, mu));
-  const RattlerAnalysis r = remove_rattlers(net.grain_count(), net.pairs, net.normal_force, s.force_threshold, m);
-
-  // The files hold static packings: the pressure is the contact part of the Love–Weber stress.
-  const Tensor<D> sigma = contact_stress(net);
-  const double pressure = trace_over_dim<D>(sigma);
-  const double phi = volume_fraction(net);
-  const double z_all = coordination_all(net);
+  const double primary_eps = s.sliding_tolerances.front();
+  const NetworkSummary<D> sum = summarize_network(net, mu, s.force_threshold, s.rattler_min_contacts, primary_eps);
+  const RattlerAnalysis& r = sum.rattlers;
+  const int m = r.min_contacts;
+  const Tensor<D>& sigma = sum.stress;
+  const double pressure = sum.pressure, phi = sum.phi, z_all = sum.z_all;
+  const BalanceResiduals& residuals = sum.residuals;
+  const std::optional<double>&kappa = sum.kappa, &n_m = sum.n_m, &bound = sum.isostatic_bound,
+                             &margin = sum.isostatic_margin;
   const Tensor<D> fabric = fabric_tensor(net, r);
-  const BalanceResiduals residuals = balance_residuals(net, r);
-  const std::optional<double> kappa = force_ratio_kappa(net, r);
   double bond_order = 0.0;  // Q6 in 3D, |<psi_6>| in 2D, over every contact
   if constexpr (D == 3)
     bond_order = steinhardt_q6(net);
   else
     bond_order = hexatic_psi6(net);
-  const double primary_eps = s.sliding_tolerances.front();
-  const std::optional<double> n_m = mobilised_contacts_per_grain(net, r, mu, primary_eps);
-  std::optional<double> bound, margin;
-  if (n_m) {
-    bound = generalised_isostatic_bound(D, *n_m);
-    margin = r.z - *bound;
-  }
 
   std::vector<int> rules = {D + 1, 2, 1};
   std::vector<RattlerAnalysis> by_rule;

@@ -27,6 +27,7 @@
 #include "commands.hpp"
 #include "granjam/analysis/contact_network.hpp"
 #include "granjam/analysis/network_statistics.hpp"
+#include "granjam/analysis/network_summary.hpp"
 #include "granjam/campaign/campaign_file.hpp"
 #include "granjam/campaign/unit_index.hpp"
 #include "granjam/io/packing_file.hpp"
@@ -141,14 +142,13 @@ campaign::UnitMetrics metrics_of(const std::string& path) {
   const io::Packing<D> p = io::read_packing<D>(path);
   campaign::UnitMetrics m;
   const double mu = packing_friction(path, p.metadata);
-  const auto net = analysis::network_from_packing(p);
-  const auto r = analysis::remove_rattlers(net.grain_count(), net.pairs, net.normal_force,
-                                           analysis::kDefaultForceBearingThreshold,
-                                           analysis::default_rattler_min_contacts(D, mu));
-  m.z = r.z;
-  m.phi = analysis::volume_fraction(net);
-  m.pressure = trace_over_dim<D>(analysis::contact_stress(net));
-  m.kappa = analysis::force_ratio_kappa(net, r);
+  const auto sum = analysis::summarize_network(analysis::network_from_packing(p), mu,
+                                               analysis::kDefaultForceBearingThreshold, std::nullopt,
+                                               analysis::kDefaultSlidingTolerances.front());
+  m.z = sum.rattlers.z;
+  m.phi = sum.phi;
+  m.pressure = sum.pressure;
+  m.kappa = sum.kappa;
   return m;
 }
 
