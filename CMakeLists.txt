@@ -48,6 +48,7 @@ add_library(granjam_core
   src/granjam/neighbor/verlet_list.cpp
   src/granjam/neighbor/spatial_order.cpp
   src/granjam/dynamics/engine.cpp
+  src/granjam/dynamics/pair_force_batch.cpp
   src/granjam/dynamics/observables.cpp
   src/granjam/dynamics/time_step_advisor.cpp
   src/granjam/dynamics/impact.cpp
@@ -74,6 +75,12 @@ add_library(granjam_core
   src/granjam/io/csv_table.cpp
   src/granjam/campaign/campaign_file.cpp
   src/granjam/campaign/unit_index.cpp
+  src/granjam/io/text_tokens.cpp
+  src/granjam/io/numeric_table.cpp
+  src/granjam/io/lammps_dump.cpp
+  src/granjam/io/yade_text.cpp
+  src/granjam/io/import_sources.cpp
+  src/granjam/analysis/import_check.cpp
 )
 target_include_directories(granjam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(granjam_core PUBLIC fmt::fmt PRIVATE granjam_warnings)
@@ -99,6 +106,7 @@ add_executable(granjam
   apps/granjam/cmd_reproduce.cpp
   apps/granjam/cmd_sweep.cpp
   apps/granjam/cmd_theory.cpp
+  apps/granjam/cmd_import.cpp
 )
 target_link_libraries(granjam PRIVATE granjam_core CLI11::CLI11 nlohmann_json::nlohmann_json granjam_warnings)
 # granjam reproduce runs scripts/reproduce/main.py from the source tree (or --scripts DIR).

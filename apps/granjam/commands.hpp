@@ -15,5 +15,6 @@ void register_analyze(CLI::App& app);
 void register_reproduce(CLI::App& app);
 void register_sweep(CLI::App& app);
 void register_theory(CLI::App& app);
+void register_import(CLI::App& app);
 
 }  // namespace granjam::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   granjam::cli::register_reproduce(app);
   granjam::cli::register_sweep(app);
   granjam::cli::register_theory(app);
+  granjam::cli::register_import(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

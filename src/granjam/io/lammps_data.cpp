@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -15,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "granjam/io/atomic_file.hpp"
+#include "granjam/io/text_tokens.hpp"
 #include "granjam/material/material.hpp"
 #include "granjam/util/errors.hpp"
 
@@ -69,57 +69,6 @@ void check_writable(const std::string& path, const PeriodicBox<D>& box, const Pa
 
 // ---------------------------------------------------------------------------------------------
 // Reading
-
-std::string_view trim(std::string_view s) {
-  const auto first = s.find_first_not_of(" \t\r\f\v");
-  if (first == std::string_view::npos) return {};
-  const auto last = s.find_last_not_of(" \t\r\f\v");
-  return s.substr(first, last - first + 1);
-}
-
-bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
-
-std::vector<std::string_view> split(std::string_view s) {
-  std::vector<std::string_view> tokens;
-  std::size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && is_space(s[i])) ++i;
-    const std::size_t start = i;
-    while (i < s.size() && !is_space(s[i])) ++i;
-    if (i > start) tokens.push_back(s.substr(start, i - start));
-  }
-  return tokens;
-}
-
-std::string join(const std::vector<std::string_view>& tokens, std::size_t from) {
-  std::string s;
-  for (std::size_t i = from; i < tokens.size(); ++i) {
-    if (!s.empty()) s += ' ';
-    s += tokens[i];
-  }
-  return s;
-}
-
-std::string_view without_plus(std::string_view t) {
-  return t.size() > 1 && t[0] == '+' && t[1] != '-' && t[1] != '+' ? t.substr(1) : t;
-}
-
-/// A finite double spelled as the whole token, or nothing (locale independent).
-std::optional<double> to_double(std::string_view token) {
-  const std::string_view t = without_plus(token);
-  double v = 0.0;
-  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
-
-std::optional<long long> to_integer(std::string_view token) {
-  const std::string_view t = without_plus(token);
-  long long v = 0;
-  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  if (ec != std::errc() || end != t.data() + t.size()) return std::nullopt;
-  return v;
-}
 
 bool is_number_start(char c) { return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.'; }
 bool is_letter(char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }

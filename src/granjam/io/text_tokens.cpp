@@ -1,0 +1,92 @@
+#include "granjam/io/text_tokens.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace granjam::io {
+namespace {
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+std::string_view without_plus(std::string_view t) {
+  return t.size() > 1 && t[0] == '+' && t[1] != '-' && t[1] != '+' ? t.substr(1) : t;
+}
+
+}  // namespace
+
+std::string_view trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t\r\f\v");
+  if (first == std::string_view::npos) return {};
+  const auto last = s.find_last_not_of(" \t\r\f\v");
+  return s.substr(first, last - first + 1);
+}
+
+std::vector<std::string_view> split(std::string_view s) {
+  std::vector<std::string_view> tokens;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && is_space(s[i])) ++i;
+    const std::size_t start = i;
+    while (i < s.size() && !is_space(s[i])) ++i;
+    if (i > start) tokens.push_back(s.substr(start, i - start));
+  }
+  return tokens;
+}
+
+std::vector<std::string_view> split_fields(std::string_view s) {
+  if (s.find(',') == std::string_view::npos) return split(s);
+  std::vector<std::string_view> tokens;
+  std::size_t start = 0;
+  while (true) {
+    const auto comma = s.find(',', start);
+    tokens.push_back(trim(s.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return tokens;
+}
+
+std::string join(const std::vector<std::string_view>& tokens, std::size_t from) {
+  std::string s;
+  for (std::size_t i = from; i < tokens.size(); ++i) {
+    if (!s.empty()) s += ' ';
+    s += tokens[i];
+  }
+  return s;
+}
+
+std::optional<double> to_double(std::string_view token) {
+  const std::string_view t = without_plus(token);
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+std::optional<long long> to_integer(std::string_view token) {
+  const std::string_view t = without_plus(token);
+  long long v = 0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ec != std::errc() || end != t.data() + t.size()) return std::nullopt;
+  return v;
+}
+
+int significant_digits(std::string_view token) {
+  const auto e = token.find_first_of("eE");
+  const std::string_view mantissa = token.substr(0, e);
+  int digits = 0;
+  bool leading = true;
+  int trailing_zeros = 0;
+  for (char c : mantissa) {
+    if (c < '0' || c > '9') continue;
+    if (leading && c == '0') continue;
+    leading = false;
+    ++digits;
+    trailing_zeros = c == '0' ? trailing_zeros + 1 : 0;
+  }
+  // Trailing zeros after a decimal point are written digits ("1.2500"); in an integer they are not.
+  if (mantissa.find('.') == std::string_view::npos) digits -= trailing_zeros;
+  return digits;
+}
+
+}  // namespace granjam::io
