@@ -46,6 +46,8 @@ granjam_test(test_theory unit unit/test_theory.cpp)
 granjam_test(test_force_statistics unit unit/test_force_statistics.cpp)
 # granjam import: LAMMPS/LIGGGHTS dumps and YADE tables, the imported packing and its checks.
 granjam_test(test_import unit unit/test_import.cpp)
+add_test(NAME cli_import COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_import.sh $<TARGET_FILE:granjam>)
+set_tests_properties(cli_import PROPERTIES LABELS cli ENVIRONMENT OMP_NUM_THREADS=1)
 add_test(NAME cli_analysis COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_analysis.sh $<TARGET_FILE:granjam>)
 set_tests_properties(cli_analysis PROPERTIES LABELS cli ENVIRONMENT OMP_NUM_THREADS=1)
 # granjam reproduce end to end on its smoke recipe (tiny packings, analysis, figures, report.md; about a minute).

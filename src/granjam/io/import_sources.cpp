@@ -32,10 +32,12 @@ std::size_t require_column(const std::string& path, const NumericTable& t, const
   throw InputError(path, fmt::format("line {}: no column '{}'{}", t.header_line, name, hint));
 }
 
-int fewest_digits(const NumericTable& t, const std::vector<std::size_t>& columns) {
+/// The precision the columns were written with: the fewest, over the columns, of the most
+/// significant digits of a value (%.17g writes some values short, %g never more than 6).
+int written_digits(const NumericTable& t, const std::vector<std::size_t>& columns) {
   int d = 17;
   for (std::size_t c : columns)
-    if (c < t.min_digits.size()) d = std::min(d, t.min_digits[c]);
+    if (c < t.max_digits.size()) d = std::min(d, t.max_digits[c]);
   return d;
 }
 
@@ -101,7 +103,7 @@ void grains_from_dump(ImportedState& s, const DumpFrame& f) {
   const auto mass = t.find("mass");
   const auto vx = t.find("vx"), vy = t.find("vy"), vz = t.find("vz");
   const auto wx = t.find("omegax"), wy = t.find("omegay"), wz = t.find("omegaz");
-  s.position_digits = fewest_digits(t, position_columns);
+  s.position_digits = written_digits(t, position_columns);
   s.grains.reserve(t.rows());
   for (std::size_t r = 0; r < t.rows(); ++r) {
     ImportedGrain g;
@@ -223,7 +225,7 @@ void contacts_from_local_dump(ImportedState& s, const LammpsSourceOptions& o, co
       if (ft_col[k]) force_columns.push_back(*ft_col[k]);
     }
   }
-  s.force_digits = fewest_digits(t, force_columns);
+  s.force_digits = written_digits(t, force_columns);
   s.contacts.reserve(t.rows());
   for (std::size_t r = 0; r < t.rows(); ++r) {
     ImportedContact c;
@@ -348,7 +350,7 @@ ImportedState read_yade_source(const YadeSourceOptions& o) {
   const auto mass = t.find("mass");
   const std::array<std::optional<std::size_t>, 3> v = {t.find("vx"), t.find("vy"), t.find("vz")};
   const std::array<std::optional<std::size_t>, 3> w = {t.find("wx"), t.find("wy"), t.find("wz")};
-  s.position_digits = fewest_digits(t, {x[0], x[1], x[2]});
+  s.position_digits = written_digits(t, {x[0], x[1], x[2]});
   for (std::size_t r = 0; r < t.rows(); ++r) {
     ImportedGrain g;
     g.line = t.row_line[r];
@@ -384,7 +386,7 @@ ImportedState read_yade_source(const YadeSourceOptions& o) {
     force_columns.push_back(fn[k]);
     force_columns.push_back(fs[k]);
   }
-  s.force_digits = fewest_digits(c, force_columns);
+  s.force_digits = written_digits(c, force_columns);
   for (std::size_t r = 0; r < c.rows(); ++r) {
     ImportedContact k;
     k.line = c.row_line[r];

@@ -43,8 +43,8 @@ struct ImportedState {
   std::vector<ImportedContact> contacts;
   /// Material constants found in the source (YADE directives): mu, youngs_modulus, ...
   std::map<std::string, double> material;
-  int position_digits = 17;  ///< fewest significant digits of a written position
-  int force_digits = 17;     ///< fewest significant digits of a written force component
+  int position_digits = 17;  ///< significant digits the positions were written with
+  int force_digits = 17;     ///< significant digits the forces were written with
 };
 
 /// What each column of a `dump local` holds: id1, id2 (atom ids), fx fy fz (total force on id1),

@@ -19,14 +19,14 @@ void NumericTable::add_row(const std::string& path, std::size_t line, const std:
   if (tokens.size() != columns.size())
     throw InputError(path, fmt::format("line {}: {} values, expected {} (the columns named on line {})", line,
                                        tokens.size(), columns.size(), header_line));
-  if (min_digits.size() != columns.size()) min_digits.assign(columns.size(), 17);
+  if (max_digits.size() != columns.size()) max_digits.assign(columns.size(), 0);
   for (std::size_t c = 0; c < tokens.size(); ++c) {
     const auto v = to_double(tokens[c]);
     if (!v)
       throw InputError(path, fmt::format("line {}: column '{}': '{}' is not a finite number", line, columns[c],
                                          tokens[c]));
     values.push_back(*v);
-    if (*v != 0.0) min_digits[c] = std::min(min_digits[c], significant_digits(tokens[c]));
+    max_digits[c] = std::max(max_digits[c], significant_digits(tokens[c]));
   }
   row_line.push_back(line);
 }

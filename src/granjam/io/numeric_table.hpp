@@ -15,7 +15,7 @@ struct NumericTable {
   std::size_t header_line = 0;         ///< line of the column names
   std::vector<double> values;          ///< row-major, rows() x columns.size()
   std::vector<std::size_t> row_line;   ///< 1-based line of each row
-  std::vector<int> min_digits;         ///< per column: fewest significant digits of a value
+  std::vector<int> max_digits;         ///< per column: most significant digits of a value (the precision written)
 
   std::size_t rows() const { return row_line.size(); }
   double at(std::size_t row, std::size_t column) const { return values[row * columns.size() + column]; }
