@@ -48,6 +48,10 @@ granjam_test(test_force_statistics unit unit/test_force_statistics.cpp)
 granjam_test(test_import unit unit/test_import.cpp)
 add_test(NAME cli_import COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_import.sh $<TARGET_FILE:granjam>)
 set_tests_properties(cli_import PROPERTIES LABELS cli ENVIRONMENT OMP_NUM_THREADS=1)
+# granjam import of packings LAMMPS makes in the test (3D and 2D; z, phi, pressure against LAMMPS's
+# computes; a few seconds). Skipped when Debian's lammps (lmp) is not installed (.ci/run installs it).
+add_test(NAME import_lammps COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_import_lammps.sh $<TARGET_FILE:granjam>)
+set_tests_properties(import_lammps PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
 add_test(NAME cli_analysis COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_analysis.sh $<TARGET_FILE:granjam>)
 set_tests_properties(cli_analysis PROPERTIES LABELS cli ENVIRONMENT OMP_NUM_THREADS=1)
 # granjam reproduce end to end on its smoke recipe (tiny packings, analysis, figures, report.md; about a minute).

@@ -34,10 +34,11 @@ std::size_t require_column(const std::string& path, const NumericTable& t, const
 
 /// The precision the columns were written with: the fewest, over the columns, of the most
 /// significant digits of a value (%.17g writes some values short, %g never more than 6).
+/// Columns of zeros (z in 2D) say nothing about the precision and are passed over.
 int written_digits(const NumericTable& t, const std::vector<std::size_t>& columns) {
   int d = 17;
   for (std::size_t c : columns)
-    if (c < t.max_digits.size()) d = std::min(d, t.max_digits[c]);
+    if (c < t.max_digits.size() && t.max_digits[c] > 0) d = std::min(d, t.max_digits[c]);
   return d;
 }
 
