@@ -47,16 +47,10 @@ CLI::Option* add_friction_option(CLI::App& app, double& mu, const std::string& d
             if (text == "inf" || text == "infinity" || text == "Inf")
               mu = INFINITY;
             else {
-              std::size_t used = 0;
-              double value = 0.0;
-              try {
-                value = std::stod(text, &used);
-              } catch (const std::exception&) {
-                used = 0;
-              }
-              if (used != text.size() || !std::isfinite(value))
+              const std::optional<double> value = parse_number(text);
+              if (!value || !std::isfinite(*value))
                 throw InputError("--mu", "must be a number >= 0 or inf (got '" + text + "')");
-              mu = value;
+              mu = *value;
             }
             require_friction("--mu", mu);
           },
@@ -93,6 +87,20 @@ nlohmann::json number_json(double v) {
   return v;
 }
 
+nlohmann::json optional_json(const std::optional<double>& v) { return v ? number_json(*v) : nlohmann::json(nullptr); }
+
+std::optional<double> parse_number(const std::string& text) {
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (text.empty() || used != text.size()) return std::nullopt;
+  return value;
+}
+
 nlohmann::json friction_json(double mu) {
   if (std::isinf(mu)) return "inf";
   return mu;
@@ -107,14 +115,8 @@ std::vector<double> parse_sliding_tolerances(const std::optional<std::string>& g
   std::stringstream items(text);
   std::string item;
   while (std::getline(items, item, ',')) {
-    std::size_t used = 0;
-    double value = NAN;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (item.empty() || used != item.size() || !(value >= 0.0 && value < 1.0))
+    const double value = parse_number(item).value_or(NAN);
+    if (!(value >= 0.0 && value < 1.0))
       throw InputError("--sliding-tolerance", fmt::format("each entry must be a number in [0, 1) (got '{}')", item));
     list.push_back(value);
   }

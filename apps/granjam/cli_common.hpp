@@ -63,6 +63,12 @@ double packing_friction(const std::string& path, const io::PackingMetadata& meta
 /// NaN (not determined) as null.
 nlohmann::json number_json(double v);
 
+/// number_json of a value that may be undetermined (unset: null).
+nlohmann::json optional_json(const std::optional<double>& v);
+
+/// The finite or infinite number spelled by the whole of `text` (std::stod), or nothing.
+std::optional<double> parse_number(const std::string& text);
+
 /// JSON has no infinity: friction inf is written as the string "inf".
 nlohmann::json friction_json(double mu);
 

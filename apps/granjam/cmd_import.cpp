@@ -49,14 +49,8 @@ io::Triple parse_box(const std::string& text) {
   std::string item;
   int k = 0;
   while (std::getline(items, item, ',')) {
-    std::size_t used = 0;
-    double v = NAN;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (k >= 3 || used == 0 || used != item.size() || !(v > 0.0) || !std::isfinite(v))
+    const double v = parse_number(item).value_or(NAN);
+    if (k >= 3 || !(v > 0.0) || !std::isfinite(v))
       throw InputError("--box", fmt::format("must be three positive lengths LX,LY,LZ (got '{}')", text));
     l[k++] = v;
   }
@@ -102,7 +96,6 @@ io::PackingMetadata material_metadata(const ImportOptions& o, const io::Imported
 }
 
 std::string optional_text(const std::optional<double>& v) { return v ? fmt::format("{:.3g}", *v) : "n/a"; }
-nlohmann::json optional_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
 
 template <int D>
 void run(const ImportOptions& o, const io::ImportedState& state, double mu, const analysis::ImportSettings& settings) {

@@ -59,11 +59,6 @@ double friction_of(const InfoOptions& o, const io::PackingMetadata& metadata) {
   return packing_friction(o.input, metadata);
 }
 
-nlohmann::json optional_json(const std::optional<double>& v) {
-  if (!v) return nullptr;
-  return *v;
-}
-
 std::string optional_text(const std::optional<double>& v) { return v ? fmt::format("{:.4g}", *v) : "undefined"; }
 
 template <int D>

@@ -18,6 +18,28 @@ if ! command -v lmp >/dev/null 2>&1; then
 fi
 source "$(dirname "$0")/cli_lib.sh"
 
+# Shared by both runs: the computes LAMMPS measures with (phi is defined by each run) and the
+# snapshot: run 0 with the two dumps the import reads, files named after ${snap}.
+cat >"$work/computes.lmp" <<'LMP'
+compute cn all contact/atom
+compute zsum all reduce sum c_cn
+compute pv all pressure NULL virial
+compute pl all property/local patom1 patom2
+compute pf all pair/local fx fy fz p1 p2 p3
+variable zall equal c_zsum/atoms
+thermo_style custom step atoms press c_pv v_phi v_zall
+LMP
+cat >"$work/snapshot.lmp" <<'LMP'
+dump sa all custom 1 ${snap}_atoms.dump id type x y z ix iy iz radius mass vx vy vz omegax omegay omegaz
+dump_modify sa format float %.17g
+dump sc all local 1 ${snap}_pairs.dump c_pl[1] c_pl[2] c_pf[1] c_pf[2] c_pf[3] c_pf[4] c_pf[5] c_pf[6]
+dump_modify sc format float %.17g
+run 0
+print "CHECK ${snap} zall $(v_zall:%.17g) phi $(v_phi:%.17g) pv $(c_pv:%.17g)"
+undump sa
+undump sc
+LMP
+
 cat >"$work/in.3d" <<'LMP'
 variable N  equal 200
 variable d  equal 1e-4
@@ -46,36 +68,22 @@ fix 1 all nve/sphere
 fix 2 all deform 1 x final 0 ${Lf} y final 0 ${Lf} z final 0 ${Lf}
 fix 3 all viscous 1e-4
 timestep 1e-8
-compute cn all contact/atom
-compute zsum all reduce sum c_cn
-compute pv all pressure NULL virial
-compute pl all property/local patom1 patom2
-compute pf all pair/local fx fy fz p1 p2 p3
 variable phi equal v_N*PI/6*v_d^3/vol
-variable zall equal c_zsum/atoms
-thermo_style custom step atoms press c_pv v_phi v_zall
+include computes.lmp
 thermo 1000
 run 9000
 # Mid-compression (still deforming, grains moving): not static.
-dump da all custom 1 dyn_atoms.dump id type x y z ix iy iz radius mass vx vy vz omegax omegay omegaz
-dump_modify da format float %.17g
-dump dc all local 1 dyn_pairs.dump c_pl[1] c_pl[2] c_pf[1] c_pf[2] c_pf[3] c_pf[4] c_pf[5] c_pf[6]
-dump_modify dc format float %.17g
-run 0
-undump da
-undump dc
+variable snap string dyn
+include snapshot.lmp
 run 1000
 unfix 2
 run 10000
 unfix 3
-dump a all custom 1 atoms.dump id type x y z ix iy iz radius mass vx vy vz omegax omegay omegaz
-dump_modify a format float %.17g
-dump u all custom 1 atoms_u.dump id type xu yu zu radius mass
+# The same atoms also with unwrapped coordinates.
+dump u all custom 1 3d_atoms_u.dump id type xu yu zu radius mass
 dump_modify u format float %.17g
-dump c all local 1 pairs.dump c_pl[1] c_pl[2] c_pf[1] c_pf[2] c_pf[3] c_pf[4] c_pf[5] c_pf[6]
-dump_modify c format float %.17g
-run 0
-print "CHECK zall $(v_zall:%.17g) phi $(v_phi:%.17g) pv $(c_pv:%.17g)"
+variable snap string 3d
+include snapshot.lmp
 LMP
 
 cat >"$work/in.2d" <<'LMP'
@@ -116,20 +124,10 @@ run 10000
 unfix 2
 run 20000
 unfix 3
-compute cn all contact/atom
-compute zsum all reduce sum c_cn
-compute pv all pressure NULL virial
-compute pl all property/local patom1 patom2
-compute pf all pair/local fx fy fz p1 p2 p3
-variable zall equal c_zsum/atoms
 variable phi equal v_A/vol
-thermo_style custom step atoms press c_pv v_phi v_zall
-dump a all custom 1 atoms2d.dump id type x y z ix iy iz radius mass vx vy vz omegax omegay omegaz
-dump_modify a format float %.17g
-dump c all local 1 pairs2d.dump c_pl[1] c_pl[2] c_pf[1] c_pf[2] c_pf[3] c_pf[4] c_pf[5] c_pf[6]
-dump_modify c format float %.17g
-run 0
-print "CHECK zall $(v_zall:%.17g) phi $(v_phi:%.17g) pv $(c_pv:%.17g)"
+include computes.lmp
+variable snap string 2d
+include snapshot.lmp
 LMP
 
 for run in 3d 2d; do
@@ -137,14 +135,15 @@ for run in 3d 2d; do
     fail "LAMMPS run $run failed: $(tail -5 "$work/log.$run")"
 done
 
-# compare IMPORT_JSON LAMMPS_LOG DIM: z_all, phi and pressure against LAMMPS's computes.
+# compare IMPORT_JSON LAMMPS_LOG DIM: z_all, phi and pressure against LAMMPS's computes (the
+# CHECK line of the snapshot named DIM).
 compare() {
   $python - "$@" <<'PY'
 import json, re, sys
 j = json.load(open(sys.argv[1]))
-m = re.search(r"^CHECK zall (\S+) phi (\S+) pv (\S+)", open(sys.argv[2]).read(), re.M)
-zall, phi, pv = map(float, m.groups())
 dim = int(sys.argv[3])
+m = re.search(rf"^CHECK {dim}d zall (\S+) phi (\S+) pv (\S+)", open(sys.argv[2]).read(), re.M)
+zall, phi, pv = map(float, m.groups())
 assert j["dim"] == dim, j["dim"]
 assert abs(j["z_all"] - zall) < 1e-12, ("z_all", j["z_all"], zall)
 assert abs(j["phi"] - phi) < 1e-12 * phi, ("phi", j["phi"], phi)
@@ -157,7 +156,7 @@ print(f"  {dim}D: z_all {j['z_all']:.6f} (LAMMPS {zall:.6f}), phi {j['phi']:.6f}
 PY
 }
 
-if "$granjam" import lammps "$work/atoms.dump" "$work/pairs.dump" --mu 0.5 --youngs-modulus 70e9 --poisson 0.2 \
+if "$granjam" import lammps "$work/3d_atoms.dump" "$work/3d_pairs.dump" --mu 0.5 --youngs-modulus 70e9 --poisson 0.2 \
     --restitution 0.5 -o "$work/lammps3d.h5" --json >"$work/3d.json" 2>"$err" &&
   compare "$work/3d.json" "$work/log.3d" 3 &&
   $python -c 'import json, sys; j = json.load(open(sys.argv[1])); assert j["static"] and j["force_residual"] < 1e-6, j' "$work/3d.json"; then
@@ -166,7 +165,7 @@ else
   fail "3D LAMMPS packing: $(cat "$err") $(head -c 800 "$work/3d.json")"
 fi
 # Unwrapped coordinates (no image flags) give the same packing.
-if "$granjam" import lammps "$work/atoms_u.dump" "$work/pairs.dump" --mu 0.5 -o "$work/lammps3d_u.h5" --json >"$out" 2>"$err" &&
+if "$granjam" import lammps "$work/3d_atoms_u.dump" "$work/3d_pairs.dump" --mu 0.5 -o "$work/lammps3d_u.h5" --json >"$out" 2>"$err" &&
   $python - "$work/3d.json" "$out" "$work/lammps3d.h5" "$work/lammps3d_u.h5" <<'PY'
 import json, sys, h5py, numpy as np
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
@@ -210,7 +209,7 @@ else
   fail "mid-compression state: $(cat "$err") $(head -c 400 "$out")"
 fi
 # 2D (dimension 2, z = 0): granjam dim 2.
-if "$granjam" import lammps "$work/atoms2d.dump" "$work/pairs2d.dump" --mu 0.3 -o "$work/lammps2d.h5" --json >"$work/2d.json" 2>"$err" &&
+if "$granjam" import lammps "$work/2d_atoms.dump" "$work/2d_pairs.dump" --mu 0.3 -o "$work/lammps2d.h5" --json >"$work/2d.json" 2>"$err" &&
   compare "$work/2d.json" "$work/log.2d" 2 &&
   "$granjam" info "$work/lammps2d.h5" --json >"$out" 2>>"$err" &&
   $python -c 'import json, sys; assert json.load(open(sys.argv[1]))["dim"] == 2' "$out"; then
@@ -219,9 +218,9 @@ else
   fail "2D LAMMPS packing: $(cat "$err") $(head -c 800 "$work/2d.json")"
 fi
 # A LAMMPS dump cut short is rejected naming the file and line; nothing is written.
-head -c 5000 "$work/atoms.dump" >"$work/cut.dump"
+head -c 5000 "$work/3d_atoms.dump" >"$work/cut.dump"
 line=$(($(wc -l <"$work/cut.dump") + 1))
-expect_error 2 "cut.dump: line $line: " import lammps "$work/cut.dump" "$work/pairs.dump" --mu 0.5 -o "$work/cut.h5"
+expect_error 2 "cut.dump: line $line: " import lammps "$work/cut.dump" "$work/3d_pairs.dump" --mu 0.5 -o "$work/cut.h5"
 if [ -e "$work/cut.h5" ]; then fail "a failed import wrote cut.h5"; else passed=$((passed + 1)); fi
 
 echo "$passed passed, $failed failed"
