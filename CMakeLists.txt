@@ -38,6 +38,11 @@ if(GRANJAM_NATIVE)
   endif()
 endif()
 add_compile_options(-ffp-contract=off)
+# sqrt without errno and no trapping floating point: no code reads errno or the FP exception
+# flags, and both (the call that could set errno, divisions that could trap) keep the
+# compiler from vectorising the batched contact loop (dynamics/pair_force_batch.cpp). The results
+# are the same bits (sqrt is correctly rounded either way).
+add_compile_options(-fno-math-errno -fno-trapping-math)
 
 add_library(granjam_warnings INTERFACE)
 target_compile_options(granjam_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-unknown-pragmas)

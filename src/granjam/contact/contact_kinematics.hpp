@@ -24,24 +24,35 @@ struct PairArms {
   double second = 0.0;
 };
 
-/// Pair (i, j) with minimum-image separation r = x_j - x_i (|r| < R_i + R_j) and the affine
-/// (image) velocity edot . r of the box flow. Relative surface velocity at the contact point:
-///   v_rel = v_j - v_i + edot . r - (a_i omega_i + a_j omega_j) x n,   a = R - delta/2.
+/// Pair (i, j) with minimum-image separation r = x_j - x_i (|r| < R_i + R_j) and the
+/// translational relative velocity u = v_j - v_i + edot . r (edot . r: the affine image velocity
+/// of the box flow), spins w, radii R and masses m. Relative surface velocity at the contact point:
+///   v_rel = u - (a_i omega_i + a_j omega_j) x n,   a = R - delta/2.
+/// Branch-free, so that the batched contact loop vectorises it.
+template <int D>
+GRANJAM_INLINE ContactKinematics<D> pair_contact_kinematics(const Vec<D>& r, const Vec<D>& translational_velocity,
+                                                            const Angular<D>& spin_i, const Angular<D>& spin_j,
+                                                            double radius_i, double radius_j, double mass_i,
+                                                            double mass_j, PairArms& arms) {
+  ContactKinematics<D> k;
+  const double dist = std::sqrt(dot(r, r));
+  k.overlap = radius_i + radius_j - dist;
+  k.normal = r * (1.0 / dist);
+  arms.first = radius_i - 0.5 * k.overlap;
+  arms.second = radius_j - 0.5 * k.overlap;
+  k.radius_eff = effective_harmonic(radius_i, radius_j);
+  k.mass_eff = effective_harmonic(mass_i, mass_j);
+  k.relative_velocity = translational_velocity - cross(arms.first * spin_i + arms.second * spin_j, k.normal);
+  if constexpr (D == 3) k.twist_rate = 0.5 * dot(spin_i + spin_j, k.normal);
+  return k;
+}
+
+/// The same from the two grains' state and the affine image velocity edot . r.
 template <int D>
 GRANJAM_INLINE ContactKinematics<D> pair_contact_kinematics(const Vec<D>& r, const Vec<D>& image_velocity, const GrainView<D>& i,
                                              const GrainView<D>& j, PairArms& arms) {
-  ContactKinematics<D> k;
-  const double dist = std::sqrt(dot(r, r));
-  k.overlap = i.radius + j.radius - dist;
-  k.normal = r * (1.0 / dist);
-  arms.first = i.radius - 0.5 * k.overlap;
-  arms.second = j.radius - 0.5 * k.overlap;
-  k.radius_eff = effective_harmonic(i.radius, j.radius);
-  k.mass_eff = effective_harmonic(i.mass, j.mass);
-  k.relative_velocity = j.velocity - i.velocity + image_velocity -
-                        cross(arms.first * i.angular_velocity + arms.second * j.angular_velocity, k.normal);
-  if constexpr (D == 3) k.twist_rate = 0.5 * dot(i.angular_velocity + j.angular_velocity, k.normal);
-  return k;
+  return pair_contact_kinematics<D>(r, j.velocity - i.velocity + image_velocity, i.angular_velocity,
+                                    j.angular_velocity, i.radius, j.radius, i.mass, j.mass, arms);
 }
 
 /// Grain on a static rigid wall: `normal` points from the grain to the wall, the lever arm is

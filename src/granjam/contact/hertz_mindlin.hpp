@@ -76,52 +76,71 @@ double mindlin_tangential_energy(const TangentialHistory<D>& h, double shear_eff
   return 0.5 * dot(h.elastic_force, h.elastic_force) / (8.0 * shear_eff * h.contact_radius);
 }
 
-/// sin and cos of a small angle: Taylor series, exact to rounding for |x| < 1e-3 (the next terms
-/// are below 1e-17 relative); libm otherwise. Twist angles per step are ~1e-6.
+/// Below this twist angle per step the Taylor series of small_angle_sincos_series is exact to
+/// rounding (the next terms are below 1e-17 relative). Twist angles per step are ~1e-6.
+inline constexpr double kSmallTwistAngle = 1e-3;
+
+/// sin and cos of |x| < kSmallTwistAngle by their Taylor series: branch-free, so that the batched
+/// contact loop (dynamics/pair_force_batch.hpp) vectorises it.
+GRANJAM_INLINE void small_angle_sincos_series(double x, double& s, double& c) {
+  const double x2 = x * x;
+  s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0));
+  c = 1.0 - 0.5 * x2 * (1.0 - x2 / 12.0);
+}
+
+/// sin and cos of any angle: the series below kSmallTwistAngle, libm above.
 inline void small_angle_sincos(double x, double& s, double& c) {
-  if (std::fabs(x) < 1e-3) {
-    const double x2 = x * x;
-    s = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0));
-    c = 1.0 - 0.5 * x2 * (1.0 - x2 / 12.0);
+  if (std::fabs(x) < kSmallTwistAngle) {
+    small_angle_sincos_series(x, s, c);
   } else {
     s = std::sin(x);
     c = std::cos(x);
   }
 }
 
+/// Rotation of the tangential spring about n during one step (3D): sin and cos of the twist
+/// angle (omega_i + omega_j)/2 . n dt. In 2D it is unused (the identity).
+struct TwistRotation {
+  double sin = 0.0;
+  double cos = 1.0;
+};
+
+/// Which tangential law applies: fixed for a run, so the contact loop is compiled once per case.
+enum class FrictionRegime { frictionless, coulomb, unlimited };
+
+inline FrictionRegime friction_regime(const ContactLawParams& p) {
+  if (p.frictionless) return FrictionRegime::frictionless;
+  return p.coulomb_limited ? FrictionRegime::coulomb : FrictionRegime::unlimited;
+}
+
 /// (M5) Carries the stored elastic force onto the current tangent plane: projection onto the
 /// plane normal to n with the magnitude kept (tilt), a twist about n by the pair's mean spin
 /// (Rodrigues, 3D only), then the unloading rescale by k_t(delta)/k_t(delta_prev) = a/a_prev.
-/// `contact_radius` is the current a = sqrt(R* delta).
+/// `contact_radius` is the current a = sqrt(R* delta). Branch-free (selects, no jumps): a spring
+/// that is zero, or whose projection vanishes, comes out zero; guarded divisions never divide by 0.
 template <int D>
 GRANJAM_INLINE Vec<D> carry_tangential_history(const TangentialHistory<D>& h, const ContactKinematics<D>& k,
-                                               double contact_radius, double dt) {
+                                               double contact_radius, const TwistRotation& twist) {
   Vec<D> f = h.elastic_force;
   const double magnitude2 = dot(f, f);
-  if (magnitude2 == 0.0) return f;
   const double fn = dot(f, k.normal);
   f -= fn * k.normal;
   const double projected2 = magnitude2 - fn * fn;
-  if (!(projected2 > 1e-30 * magnitude2)) return Vec<D>{};
-  double scale = std::sqrt(magnitude2 / projected2);
-  if (contact_radius < h.contact_radius) scale *= contact_radius / h.contact_radius;  // unloading
-  f *= scale;
-  if constexpr (D == 3) {
-    const double angle = k.twist_rate * dt;
-    if (angle != 0.0) {
-      double sn, cs;
-      small_angle_sincos(angle, sn, cs);
-      f = f * cs + cross(k.normal, f) * sn;
-    }
-  }
+  const bool kept = projected2 > 1e-30 * magnitude2;  // false for a zero spring as well
+  double scale = std::sqrt(magnitude2 / (kept ? projected2 : 1.0));
+  const bool unloading = contact_radius < h.contact_radius;
+  scale *= unloading ? contact_radius / (unloading ? h.contact_radius : 1.0) : 1.0;
+  f *= kept ? scale : 0.0;
+  if constexpr (D == 3) f = f * twist.cos + cross(k.normal, f) * twist.sin;
   return f;
 }
 
-/// One evaluation of the contact law for a contact with overlap > 0. `history` is updated in
-/// place; the caller resets it when the contact opens.
-template <int D>
-GRANJAM_INLINE ContactForce<D> hertz_mindlin_contact(const ContactLawParams& p, const ContactKinematics<D>& k, double dt,
-                                                     TangentialHistory<D>& history) {
+/// One evaluation of the contact law for a contact with overlap > 0, in regime F, with the
+/// twist of this step given. Branch-free, so that a loop over contacts vectorises; `history` is
+/// updated in place (the caller resets it when the contact opens).
+template <int D, FrictionRegime F>
+GRANJAM_INLINE ContactForce<D> hertz_mindlin_law(const ContactLawParams& p, const ContactKinematics<D>& k, double dt,
+                                                 const TwistRotation& twist, TangentialHistory<D>& history) {
   ContactForce<D> out;
   const double contact_radius = std::sqrt(k.radius_eff * k.overlap);  // a = sqrt(R* delta)
   // (M1)-(M3) Hertz force plus Tsuji damping alpha sqrt(m* k_n) d(delta)/dt, k_n = (4/3) E* a.
@@ -131,33 +150,57 @@ GRANJAM_INLINE ContactForce<D> hertz_mindlin_contact(const ContactLawParams& p, 
   const double fn = normal_stiffness * k.overlap - normal_damping * normal_speed;
   out.normal_force = fn > 0.0 ? fn : 0.0;
 
-  if (p.frictionless) {
+  if constexpr (F == FrictionRegime::frictionless) {
     history = TangentialHistory<D>{};
     return out;
-  }
-  // (M4)-(M6) incremental Mindlin spring on the tangential slip velocity, plus damping.
-  const Vec<D> slip_velocity = k.relative_velocity - normal_speed * k.normal;
-  const double tangential_stiffness = 8.0 * p.shear_eff * contact_radius;  // (M4) k_t = 8 G* sqrt(R* delta)
-  Vec<D> elastic = carry_tangential_history(history, k, contact_radius, dt) + (tangential_stiffness * dt) * slip_velocity;
-  Vec<D> total = elastic + (normal_damping * p.tangential_damping_ratio) * slip_velocity;
-  // (M7) Coulomb: |F_t| <= mu F_n on the total tangential force. When sliding, the total is
-  // scaled onto the cap along the trial direction and the spring by the same factor, so the
-  // spring never gains the damping part's share (setting F_e to the capped total would store
-  // energy no work paid for). Without damping the spring is exactly the cap.
-  if (p.coulomb_limited) {
-    const double cap = p.friction * out.normal_force;
-    const double trial2 = dot(total, total);
-    if (trial2 > cap * cap) {
-      const double scale = cap / std::sqrt(trial2);
+  } else {
+    // (M4)-(M6) incremental Mindlin spring on the tangential slip velocity, plus damping.
+    const Vec<D> slip_velocity = k.relative_velocity - normal_speed * k.normal;
+    const double tangential_stiffness = 8.0 * p.shear_eff * contact_radius;  // (M4) k_t = 8 G* sqrt(R* delta)
+    Vec<D> elastic = carry_tangential_history(history, k, contact_radius, twist) + (tangential_stiffness * dt) * slip_velocity;
+    Vec<D> total = elastic + (normal_damping * p.tangential_damping_ratio) * slip_velocity;
+    // (M7) Coulomb: |F_t| <= mu F_n on the total tangential force. When sliding, the total is
+    // scaled onto the cap along the trial direction and the spring by the same factor, so the
+    // spring never gains the damping part's share (setting F_e to the capped total would store
+    // energy no work paid for). Without damping the spring is exactly the cap.
+    if constexpr (F == FrictionRegime::coulomb) {
+      const double cap = p.friction * out.normal_force;
+      const double trial2 = dot(total, total);
+      out.sliding = trial2 > cap * cap;  // then trial2 > 0
+      const double scale = out.sliding ? cap / std::sqrt(out.sliding ? trial2 : 1.0) : 1.0;
       total *= scale;
       elastic *= scale;
-      out.sliding = true;
     }
+    out.tangential_force = total;
+    history.elastic_force = elastic;
+    history.contact_radius = contact_radius;
+    return out;
   }
-  out.tangential_force = total;
-  history.elastic_force = elastic;
-  history.contact_radius = contact_radius;
-  return out;
+}
+
+/// The twist rotation of one step for a contact with kinematics k (any angle).
+template <int D>
+TwistRotation twist_rotation(const ContactKinematics<D>& k, double dt) {
+  TwistRotation t;
+  if constexpr (D == 3) small_angle_sincos(k.twist_rate * dt, t.sin, t.cos);
+  return t;
+}
+
+/// One evaluation of the contact law for a contact with overlap > 0 (any regime, any twist).
+/// `history` is updated in place; the caller resets it when the contact opens.
+template <int D>
+ContactForce<D> hertz_mindlin_contact(const ContactLawParams& p, const ContactKinematics<D>& k, double dt,
+                                      TangentialHistory<D>& history) {
+  const TwistRotation twist = twist_rotation(k, dt);
+  switch (friction_regime(p)) {
+    case FrictionRegime::frictionless:
+      return hertz_mindlin_law<D, FrictionRegime::frictionless>(p, k, dt, twist, history);
+    case FrictionRegime::coulomb:
+      return hertz_mindlin_law<D, FrictionRegime::coulomb>(p, k, dt, twist, history);
+    case FrictionRegime::unlimited:
+      break;
+  }
+  return hertz_mindlin_law<D, FrictionRegime::unlimited>(p, k, dt, twist, history);
 }
 
 }  // namespace granjam

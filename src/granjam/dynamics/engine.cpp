@@ -149,41 +149,25 @@ void Engine<D>::compute_forces(double history_dt, double half_kick) {
   const int* first = neighbors_.first_data();
   const int* second = neighbors_.second_data();
   ContactSlot<D>* slots = slots_.data();
-  TangentialHistory<D>* histories = histories_.data();
-  const PeriodicBox<D> box = box_;
-  const ContactLawParams law = pair_law_;
   const double dt = history_dt;
   const double overlap_limit = settings_.max_overlap_fraction;
   const std::size_t m = slots_.size();
-  bool runaway = false;
 
-  // 1. Every listed pair once, into its own slot.
-#pragma omp parallel for schedule(static) reduction(|| : runaway) if (m > kParallelThreshold)
-  for (std::size_t s = 0; s < m; ++s) {
-    const int i = first[s], j = second[s];
-    ContactSlot<D>& slot = slots[s];
-    const Vec<D> dx = box.minimum_image(x[j] - x[i]);
-    const double dist2 = dot(dx, dx);
-    const double reach = radius[i] + radius[j];
-    if (!(dist2 < reach * reach)) {
-      runaway = runaway || std::isnan(dist2);
-      if (slot.overlap != 0.0) slot = ContactSlot<D>{};  // an open pair stays zero: skip the stores
-      if (histories[s].contact_radius != 0.0) histories[s] = TangentialHistory<D>{};
-      continue;
-    }
-    PairArms arms;  // the gather recomputes the same arms from the radius and the overlap
-    const ContactKinematics<D> k = pair_contact_kinematics<D>(
-        dx, box.affine_velocity(dx), GrainView<D>{v[i], w[i], radius[i], mass[i]},
-        GrainView<D>{v[j], w[j], radius[j], mass[j]}, arms);
-    if (!(k.overlap < overlap_limit * (radius[i] < radius[j] ? radius[i] : radius[j]))) runaway = true;
-    const ContactForce<D> f = hertz_mindlin_contact(law, k, dt, histories[s]);
-    const auto n_cross_ft = cross(k.normal, f.tangential_force);
-    slot.force_on_first = f.tangential_force - f.normal_force * k.normal;
-    slot.normal_cross_tangential = n_cross_ft;
-    slot.normal_force = f.normal_force;
-    slot.overlap = k.overlap;
-    slot.sliding = f.sliding;
-  }
+  // 1. Every listed pair once, into its own slot (dynamics/pair_force_batch.hpp).
+  PairForceInputs<D> pairs;
+  pairs.position = x;
+  pairs.velocity = v;
+  pairs.angular_velocity = w;
+  pairs.radius = radius;
+  pairs.mass = mass;
+  pairs.first = first;
+  pairs.second = second;
+  pairs.pair_count = m;
+  pairs.box = box_;
+  pairs.law = pair_law_;
+  pairs.history_dt = dt;
+  pairs.overlap_limit = overlap_limit;
+  const bool runaway = evaluate_pair_forces<D>(pairs, slots, histories_.data());
   if (runaway) {
     // Name the grains by their stable ids (the engine reorders grains internally).
     for (std::size_t s = 0; s < m; ++s) {

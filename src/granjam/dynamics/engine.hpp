@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "granjam/contact/hertz_mindlin.hpp"
+#include "granjam/dynamics/pair_force_batch.hpp"
 #include "granjam/geometry/periodic_box.hpp"
 #include "granjam/material/material.hpp"
 #include "granjam/neighbor/verlet_list.hpp"
@@ -39,16 +40,6 @@ struct EngineSettings {
 
 /// Throws InputError naming the offending option.
 void validate(const EngineSettings& s);
-
-/// State of one grain–grain slot (a listed pair) after the last force evaluation.
-template <int D>
-struct ContactSlot {
-  Vec<D> force_on_first{};               ///< F on i (= -F on j)
-  Angular<D> normal_cross_tangential{};  ///< n x F_t; the torques are (R - delta/2) n x F_t on both (M8)
-  double normal_force = 0.0;        ///< F_n >= 0
-  double overlap = 0.0;             ///< delta; <= 0 when the pair does not touch
-  bool sliding = false;
-};
 
 /// State of one grain–wall pair after the last force evaluation.
 template <int D>
