@@ -78,7 +78,6 @@ nlohmann::json estimate_json(const analysis::Estimate& e) {
   return {{"value", number_json(e.value)}, {"error", number_json(e.error)}};
 }
 
-
 std::string group_name(double mu) { return std::isinf(mu) ? "mu_inf" : fmt::format("mu_{:g}", mu); }
 
 void validate(const AnalyzeOptions& o) {

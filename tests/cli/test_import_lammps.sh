@@ -36,6 +36,7 @@ dump sc all local 1 ${snap}_pairs.dump c_pl[1] c_pl[2] c_pf[1] c_pf[2] c_pf[3] c
 dump_modify sc format float %.17g
 run 0
 print "CHECK ${snap} zall $(v_zall:%.17g) phi $(v_phi:%.17g) pv $(c_pv:%.17g)"
+write_data ${snap}.data
 undump sa
 undump sc
 LMP
@@ -184,7 +185,7 @@ then
 else
   fail "unwrapped coordinates: $(cat "$err") $(head -c 400 "$out")"
 fi
-# granjam info reads the imported packing unchanged and measures the same numbers.
+# granjam info and analyze read the imported packing unchanged; info measures the same numbers.
 if "$granjam" info "$work/lammps3d.h5" --verify --json >"$out" 2>"$err" &&
   $python - "$out" "$work/3d.json" <<'PY'
 import json, sys
@@ -193,6 +194,7 @@ assert i["checksum"]["ok"], i["checksum"]
 for k in ("z", "z_all", "phi", "pressure", "force_residual", "torque_residual"):
     assert i[k] == j[k], (k, i[k], j[k])
 PY
+  "$granjam" analyze "$work/lammps3d.h5" --out "$work/an" >/dev/null 2>>"$err" && [ -s "$work/an/summary.json" ]
 then
   passed=$((passed + 1))
 else
@@ -217,6 +219,23 @@ if "$granjam" import lammps "$work/2d_atoms.dump" "$work/2d_pairs.dump" --mu 0.3
 else
   fail "2D LAMMPS packing: $(cat "$err") $(head -c 800 "$work/2d.json")"
 fi
+# LAMMPS's write_data of the same state as the grains: the same packing (2D: dim 2 from z = 0).
+for d in 3d 2d; do
+  if "$granjam" import lammps "$work/$d.data" "$work/${d}_pairs.dump" --mu 0.5 -o "$work/data_$d.h5" --json >"$out" 2>"$err" &&
+    $python - "$work/$d.json" "$out" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert a["dim"] == b["dim"] and a["n"] == b["n"] and a["contacts"] == b["contacts"] and a["z_all"] == b["z_all"], (a, b)
+for k in ("phi", "pressure"):
+    assert abs(a[k] - b[k]) < 1e-12 * a[k], (k, a[k], b[k])
+assert b["timestep"] == a["timestep"], b["timestep"]
+PY
+  then
+    passed=$((passed + 1))
+  else
+    fail "import of LAMMPS's write_data ($d): $(cat "$err") $(head -c 400 "$out")"
+  fi
+done
 # A LAMMPS dump cut short is rejected naming the file and line; nothing is written.
 head -c 5000 "$work/3d_atoms.dump" >"$work/cut.dump"
 line=$(($(wc -l <"$work/cut.dump") + 1))

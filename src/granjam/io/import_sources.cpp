@@ -145,13 +145,15 @@ void grains_from_data_file(ImportedState& s) {
   // The data-file reader of granjam export (atom_style sphere), read as 3D: a 2D file has a z
   // range too, and the dimension is decided later from the z coordinates.
   const LammpsData<3> data = read_lammps_data<3>(s.grains_file);
-  s.lo = {0.0, 0.0, 0.0};
-  for (int k = 0; k < 3; ++k) s.hi[k] = data.box.lengths()[k];
+  // The reader shifted the box to [0, L); the source's bounds are kept to compare them with the
+  // pair dump's.
+  s.lo = data.lo;
+  for (int k = 0; k < 3; ++k) s.hi[k] = data.lo[k] + data.box.lengths()[k];
   const auto& p = data.particles;
   for (std::size_t i = 0; i < p.size(); ++i) {
     ImportedGrain g;
     g.id = data.ids[i];
-    g.position = {p.position[i][0], p.position[i][1], p.position[i][2]};
+    for (int k = 0; k < 3; ++k) g.position[k] = p.position[i][k] + data.lo[k];
     g.radius = p.radius[i];
     g.mass = p.mass[i];
     g.velocity = {p.velocity[i][0], p.velocity[i][1], p.velocity[i][2]};

@@ -335,6 +335,7 @@ class Reader {
     std::sort(atoms_.begin(), atoms_.end(), [](const AtomRecord& a, const AtomRecord& b) { return a.id < b.id; });
     LammpsData<D> data;
     data.box = box_;
+    data.lo = {lo_[0], lo_[1], lo_[2]};
     data.ids.reserve(atoms_.size());
     std::unordered_map<long long, std::size_t> index;
     index.reserve(atoms_.size());

@@ -16,6 +16,7 @@
 //     lengths, positions, velocities, spins, radii and masses bit for bit.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@ struct LammpsData {
   PeriodicBox<D> box;
   Particles<D> particles;     ///< sorted by atom id; forces and torques zero
   std::vector<long long> ids; ///< LAMMPS atom id of each grain, increasing
+  std::array<double, 3> lo{}; ///< the file's lower box bounds (positions are shifted by -lo)
 };
 
 /// Writes `p` in `box` as a LAMMPS data file (atom_style sphere, one atom type, ids 1..N in
