@@ -186,6 +186,7 @@ void execute(const ImportOptions& o, double mu, bool has_mu) {
   if (o.density) require_positive("--density", *o.density);
   if (o.restitution) require_restitution("--restitution", *o.restitution);
   if (o.format == "yade" && o.local_columns) throw InputError("--local-columns", "is for LAMMPS and LIGGGHTS dumps");
+  if (o.format == "yade" && o.step) throw InputError("--step", "is for LAMMPS and LIGGGHTS dumps (a YADE export is one state)");
   if (o.format != "yade" && o.box) throw InputError("--box", "is for YADE exports (LAMMPS dumps carry their box)");
   const std::optional<io::Triple> box = o.box ? std::optional<io::Triple>(parse_box(*o.box)) : std::nullopt;
   if (o.local_columns) io::parse_local_columns("--local-columns", *o.local_columns);
