@@ -104,7 +104,8 @@ void Engine<D>::rebuild_neighbors() {
   VerletList<D> fresh;
   fresh.build(particles_.position, particles_.radius, box_, *settings_.skin);
   // Carry every tangential history over to the new slots.
-  std::vector<TangentialHistory<D>> carried(fresh.pair_count());
+  ContactArrays<D> carried;
+  carried.assign_zero(fresh.pair_count());
   if (neighbors_.pair_count() > 0 && new_place.empty()) {
     // Same grain order: both lists are sorted by (i, j); merge row by row.
     for (std::size_t i = 0; i < n; ++i) {
@@ -112,14 +113,14 @@ void Engine<D>::rebuild_neighbors() {
       const std::size_t o_end = neighbors_.row_begin(i + 1);
       for (std::size_t s = fresh.row_begin(i); s < fresh.row_begin(i + 1); ++s) {
         while (o < o_end && neighbors_.second(o) < fresh.second(s)) ++o;
-        if (o < o_end && neighbors_.second(o) == fresh.second(s)) carried[s] = histories_[o];
+        if (o < o_end && neighbors_.second(o) == fresh.second(s)) carried.set_history(s, contacts_.history(o));
       }
     }
   } else if (neighbors_.pair_count() > 0) {
     // Reordered grains: find each live history's pair in its new row. The stored force is the
     // force on the first grain, so it changes sign when the pair's order flips.
     for (std::size_t s = 0; s < neighbors_.pair_count(); ++s) {
-      TangentialHistory<D> h = histories_[s];
+      TangentialHistory<D> h = contacts_.history(s);
       if (h.contact_radius == 0.0) continue;
       std::uint32_t a = new_place[neighbors_.first(s)], b = new_place[neighbors_.second(s)];
       if (a > b) {
@@ -128,14 +129,14 @@ void Engine<D>::rebuild_neighbors() {
       }
       for (std::size_t t = fresh.row_begin(a); t < fresh.row_begin(a + 1); ++t)
         if (fresh.second(t) == static_cast<int>(b)) {
-          carried[t] = h;
+          carried.set_history(t, h);
           break;
         }
     }
   }
   neighbors_ = std::move(fresh);
-  histories_ = std::move(carried);
-  slots_.assign(neighbors_.pair_count(), ContactSlot<D>{});
+  contacts_ = std::move(carried);
+  views_valid_ = false;
   ++neighbor_builds_;
 }
 
@@ -148,10 +149,9 @@ void Engine<D>::compute_forces(double history_dt, double half_kick) {
   const double* mass = particles_.mass.data();
   const int* first = neighbors_.first_data();
   const int* second = neighbors_.second_data();
-  ContactSlot<D>* slots = slots_.data();
   const double dt = history_dt;
   const double overlap_limit = settings_.max_overlap_fraction;
-  const std::size_t m = slots_.size();
+  const std::size_t m = contacts_.count;
 
   // 1. Every listed pair once, into its own slot (dynamics/pair_force_batch.hpp).
   PairForceInputs<D> pairs;
@@ -162,17 +162,17 @@ void Engine<D>::compute_forces(double history_dt, double half_kick) {
   pairs.mass = mass;
   pairs.first = first;
   pairs.second = second;
-  pairs.pair_count = m;
   pairs.box = box_;
   pairs.law = pair_law_;
   pairs.history_dt = dt;
   pairs.overlap_limit = overlap_limit;
-  const bool runaway = evaluate_pair_forces<D>(pairs, slots, histories_.data());
+  const bool runaway = evaluate_pair_forces<D>(pairs, contacts_);
+  views_valid_ = false;
   if (runaway) {
     // Name the grains by their stable ids (the engine reorders grains internally).
     for (std::size_t s = 0; s < m; ++s) {
       const int i = first[s], j = second[s];
-      const double ratio = slots[s].overlap / std::fmin(radius[i], radius[j]);
+      const double ratio = contacts_.overlap[s] / std::fmin(radius[i], radius[j]);
       if (!(ratio < overlap_limit))
         throw BlowUpError(fmt::format(
             "blow-up at step {}: grains {} and {} overlap by {:.3g} of the smaller radius (limit {}); "
@@ -194,14 +194,14 @@ void Engine<D>::compute_forces(double history_dt, double half_kick) {
     Angular<D> torque{};
     for (std::size_t q = neighbors_.incident_begin(p); q < neighbors_.incident_end(p); ++q) {
       const std::int64_t code = neighbors_.incident(q);
+      const std::size_t s = static_cast<std::size_t>(code >= 0 ? code : ~code);
       // (M8): torque (R_p - delta/2) n x F_t on either grain of the pair.
-      const ContactSlot<D>& slot = slots_[static_cast<std::size_t>(code >= 0 ? code : ~code)];
-      const double arm = radius[p] - 0.5 * slot.overlap;
+      const double arm = radius[p] - 0.5 * contacts_.overlap[s];
       if (code >= 0)
-        force += slot.force_on_first;
+        force += contacts_.force_on_first(s);
       else
-        force -= slot.force_on_first;
-      torque += arm * slot.normal_cross_tangential;
+        force -= contacts_.force_on_first(s);
+      torque += arm * contacts_.normal_cross_tangential_of(s);
     }
     for (std::size_t wi = 0; wi < n_walls; ++wi) {
       const Wall& wall = walls_[wi];
@@ -278,11 +278,31 @@ void Engine<D>::run(std::uint64_t steps) {
 }
 
 template <int D>
+const std::vector<ContactSlot<D>>& Engine<D>::slots() const {
+  if (!views_valid_) {
+    slot_view_.resize(contacts_.count);
+    history_view_.resize(contacts_.count);
+    for (std::size_t s = 0; s < contacts_.count; ++s) {
+      slot_view_[s] = contacts_.slot(s);
+      history_view_[s] = contacts_.history(s);
+    }
+    views_valid_ = true;
+  }
+  return slot_view_;
+}
+
+template <int D>
+const std::vector<TangentialHistory<D>>& Engine<D>::histories() const {
+  slots();  // assembles both views
+  return history_view_;
+}
+
+template <int D>
 std::size_t Engine<D>::memory_bytes() const {
   const auto bytes = [](const auto& v) { return capacity_bytes(v); };
   std::size_t grains = 0;
   particles_.for_each_array([&](const auto& field) { grains += bytes(field); });
-  return grains + bytes(slots_) + bytes(histories_) + bytes(wall_contacts_) + neighbors_.memory_bytes();
+  return grains + contacts_.memory_bytes() + bytes(wall_contacts_) + neighbors_.memory_bytes();
 }
 
 template <int D>
@@ -292,8 +312,8 @@ void Engine<D>::save_state(io::BinaryWriter& out) const {
   out.put(box_.strain_rate());
   particles_.for_each_array([&](const auto& field) { out.put_vector(field); });
   neighbors_.save_state(out);
-  out.put_vector(slots_);
-  out.put_vector(histories_);
+  out.put_vector(slots());
+  out.put_vector(histories());
   out.put<std::uint64_t>(walls_.size());
   out.put_vector(wall_contacts_);
   out.put(settings_.time_step);
@@ -318,10 +338,18 @@ template <int D>
 void Engine<D>::restore_dynamics(io::BinaryReader& in) {
   const std::size_t n = particles_.size();
   neighbors_.restore_state(in, n);
-  in.get_vector(slots_);
-  in.get_vector(histories_);
-  if (slots_.size() != neighbors_.pair_count() || histories_.size() != neighbors_.pair_count())
+  std::vector<ContactSlot<D>> slots;
+  std::vector<TangentialHistory<D>> histories;
+  in.get_vector(slots);
+  in.get_vector(histories);
+  if (slots.size() != neighbors_.pair_count() || histories.size() != neighbors_.pair_count())
     throw std::runtime_error("contact slots do not match the neighbour list");
+  contacts_.assign_zero(slots.size());
+  for (std::size_t s = 0; s < slots.size(); ++s) {
+    contacts_.set_slot(s, slots[s]);
+    contacts_.set_history(s, histories[s]);
+  }
+  views_valid_ = false;
   if (in.get<std::uint64_t>() != walls_.size()) throw std::runtime_error("the checkpoint has other walls");
   in.get_vector(wall_contacts_);
   if (wall_contacts_.size() != n * walls_.size()) throw std::runtime_error("wall contacts do not match the grains");

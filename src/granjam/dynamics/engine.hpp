@@ -86,8 +86,12 @@ class Engine {
   std::size_t memory_bytes() const;
   /// Neighbour-list builds so far, the first one included.
   std::uint64_t neighbor_builds() const { return neighbor_builds_; }
-  const std::vector<ContactSlot<D>>& slots() const { return slots_; }
-  const std::vector<TangentialHistory<D>>& histories() const { return histories_; }
+  /// The contact state of every listed pair (structure of arrays, as the force loop keeps it).
+  const ContactArrays<D>& contacts() const { return contacts_; }
+  /// The same as one ContactSlot per listed pair, assembled on first use after each change.
+  const std::vector<ContactSlot<D>>& slots() const;
+  /// The tangential springs of the listed pairs, assembled on first use after each change.
+  const std::vector<TangentialHistory<D>>& histories() const;
   /// Checkpoints: the whole dynamic state (grains in their current order with forces, box and
   /// strain rate, neighbour list, slots, tangential histories, wall contacts, time step, clock),
   /// so that a restored engine continues with the same bits as the saved one.
@@ -126,8 +130,11 @@ class Engine {
   std::vector<Wall> walls_;
   ContactLawParams pair_law_, wall_law_;
   VerletList<D> neighbors_;
-  std::vector<ContactSlot<D>> slots_;
-  std::vector<TangentialHistory<D>> histories_;
+  ContactArrays<D> contacts_;
+  /// Views of contacts_ for slots() and histories(); emptied (invalid) whenever contacts_ changes.
+  mutable std::vector<ContactSlot<D>> slot_view_;
+  mutable std::vector<TangentialHistory<D>> history_view_;
+  mutable bool views_valid_ = false;
   std::vector<WallContact<D>> wall_contacts_;
   double time_ = 0.0;
   std::uint64_t step_ = 0;
@@ -140,8 +147,7 @@ template <int D>
 Vec<D> slot_tangential_force(const Engine<D>& e, std::size_t s) {
   const auto& x = e.particles().position;
   const Vec<D> r = e.box().minimum_image(x[e.neighbors().second(s)] - x[e.neighbors().first(s)]);
-  const ContactSlot<D>& slot = e.slots()[s];
-  return slot.force_on_first + slot.normal_force * (r * (1.0 / norm(r)));
+  return e.contacts().force_on_first(s) + e.contacts().normal_force[s] * (r * (1.0 / norm(r)));
 }
 
 extern template class Engine<2>;

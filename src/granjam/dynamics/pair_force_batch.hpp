@@ -1,22 +1,24 @@
 // The grain–grain contact loop: every listed pair evaluated once into its own slot, in blocks.
 //
 // Each block of kBlockPairs consecutive listed pairs is processed in three passes:
-//   1. stage (scalar): minimum-image separation of each pair; the touching ones are copied into
-//      the lanes of a structure-of-arrays batch (separation, relative velocity, spins, radii,
-//      masses, tangential history); open pairs get a zero slot and history;
+//   1. stage (scalar): the minimum-image separation, relative velocity, spins, radii and masses
+//      of each pair into the lanes of a structure-of-arrays batch;
 //   2. evaluate (vectorised): the contact kinematics and the contact law of hertz_mindlin.hpp,
 //      branch-free, over contiguous lanes (padded to a multiple of kLaneWidth with copies of lane
-//      0, so every contact runs through the same vector code);
-//   3. scatter (scalar): the results into the pairs' slots and histories, in slot order.
+//      0, so every pair runs through the same vector code); pairs that do not touch get zeros;
+//   3. the results go straight into the contact arrays (structure of arrays, one row per
+//      component, ContactArrays below), which the vectorised pass reads and writes contiguously.
 // A lane's result depends only on its own inputs (no sums across lanes, -ffp-contract=off), so
 // the bits do not depend on the blocks a thread takes, nor on the number of threads.
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include "granjam/contact/hertz_mindlin.hpp"
 #include "granjam/geometry/periodic_box.hpp"
 #include "granjam/geometry/vec.hpp"
+#include "granjam/util/aligned_allocator.hpp"
 
 namespace granjam {
 
@@ -30,6 +32,79 @@ struct ContactSlot {
   bool sliding = false;
 };
 
+/// Lanes of the vectorised loop: every array below is padded to a multiple of this.
+inline constexpr std::size_t kLaneWidth = 8;
+
+/// The grain–grain contact state of every listed pair s, as structure of arrays: component k of
+/// a vector quantity is element k * stride + s. Pairs that do not touch hold zeros.
+template <int D>
+struct ContactArrays {
+  static constexpr int A = D == 3 ? 3 : 1;  ///< components of an angular quantity
+  std::size_t count = 0;   ///< listed pairs
+  std::size_t stride = 0;  ///< count rounded up to a multiple of kLaneWidth
+  using Array = std::vector<double, AlignedAllocator<double>>;  ///< 64-byte aligned, as are the rows
+  Array force;                    ///< D rows: F on the first grain
+  Array normal_cross_tangential;  ///< A rows: n x F_t (M8)
+  Array normal_force;             ///< F_n >= 0
+  Array overlap;                  ///< delta; 0 when the pair does not touch
+  Array sliding;                  ///< 1 at the Coulomb cap, else 0
+  Array spring;                   ///< D rows: the Mindlin spring's elastic force
+  Array spring_radius;            ///< its contact radius; 0 marks no history
+
+  /// m listed pairs, every entry zero.
+  void assign_zero(std::size_t m) {
+    count = m;
+    stride = (m + kLaneWidth - 1) / kLaneWidth * kLaneWidth;
+    force.assign(D * stride, 0.0);
+    normal_cross_tangential.assign(A * stride, 0.0);
+    normal_force.assign(stride, 0.0);
+    overlap.assign(stride, 0.0);
+    sliding.assign(stride, 0.0);
+    spring.assign(D * stride, 0.0);
+    spring_radius.assign(stride, 0.0);
+  }
+  Vec<D> force_on_first(std::size_t s) const {
+    Vec<D> f;
+    for (int k = 0; k < D; ++k) f[k] = force[k * stride + s];
+    return f;
+  }
+  Angular<D> normal_cross_tangential_of(std::size_t s) const {
+    if constexpr (D == 3) {
+      return Vec<3>{{normal_cross_tangential[s], normal_cross_tangential[stride + s], normal_cross_tangential[2 * stride + s]}};
+    } else {
+      return normal_cross_tangential[s];
+    }
+  }
+  ContactSlot<D> slot(std::size_t s) const {
+    return ContactSlot<D>{force_on_first(s), normal_cross_tangential_of(s), normal_force[s], overlap[s], sliding[s] != 0.0};
+  }
+  TangentialHistory<D> history(std::size_t s) const {
+    TangentialHistory<D> h;
+    for (int k = 0; k < D; ++k) h.elastic_force[k] = spring[k * stride + s];
+    h.contact_radius = spring_radius[s];
+    return h;
+  }
+  void set_history(std::size_t s, const TangentialHistory<D>& h) {
+    for (int k = 0; k < D; ++k) spring[k * stride + s] = h.elastic_force[k];
+    spring_radius[s] = h.contact_radius;
+  }
+  void set_slot(std::size_t s, const ContactSlot<D>& c) {
+    for (int k = 0; k < D; ++k) force[k * stride + s] = c.force_on_first[k];
+    if constexpr (D == 3) {
+      for (int k = 0; k < 3; ++k) normal_cross_tangential[k * stride + s] = c.normal_cross_tangential[k];
+    } else {
+      normal_cross_tangential[s] = c.normal_cross_tangential;
+    }
+    normal_force[s] = c.normal_force;
+    overlap[s] = c.overlap;
+    sliding[s] = c.sliding ? 1.0 : 0.0;
+  }
+  std::size_t memory_bytes() const {
+    return sizeof(double) * (force.capacity() + normal_cross_tangential.capacity() + normal_force.capacity() +
+                             overlap.capacity() + sliding.capacity() + spring.capacity() + spring_radius.capacity());
+  }
+};
+
 /// Everything one evaluation of the grain–grain forces reads.
 template <int D>
 struct PairForceInputs {
@@ -40,7 +115,6 @@ struct PairForceInputs {
   const double* mass = nullptr;
   const int* first = nullptr;   ///< listed pairs (first[s], second[s])
   const int* second = nullptr;
-  std::size_t pair_count = 0;
   PeriodicBox<D> box;
   ContactLawParams law;
   /// The springs advance by v_s * history_dt (0 for an evaluation where no time passes).
@@ -49,13 +123,13 @@ struct PairForceInputs {
   double overlap_limit = 0.1;
 };
 
-/// Evaluates every listed pair into slots[s] and histories[s] (OpenMP-parallel over blocks).
+/// Evaluates every listed pair of `contacts` (OpenMP-parallel over blocks), updating its springs.
 /// Returns true when a pair overlaps beyond the limit or a separation is NaN (a blow-up; the
-/// caller names the grains from the slots).
+/// caller names the grains from the overlaps).
 template <int D>
-bool evaluate_pair_forces(const PairForceInputs<D>& in, ContactSlot<D>* slots, TangentialHistory<D>* histories);
+bool evaluate_pair_forces(const PairForceInputs<D>& in, ContactArrays<D>& contacts);
 
-extern template bool evaluate_pair_forces<2>(const PairForceInputs<2>&, ContactSlot<2>*, TangentialHistory<2>*);
-extern template bool evaluate_pair_forces<3>(const PairForceInputs<3>&, ContactSlot<3>*, TangentialHistory<3>*);
+extern template bool evaluate_pair_forces<2>(const PairForceInputs<2>&, ContactArrays<2>&);
+extern template bool evaluate_pair_forces<3>(const PairForceInputs<3>&, ContactArrays<3>&);
 
 }  // namespace granjam
