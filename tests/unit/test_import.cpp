@@ -301,6 +301,11 @@ TEST(import_packing, balance_of_a_lattice) {
   const auto off = analysis::build_imported_packing<3>(s, settings(0.3));
   EXPECT_FALSE(off.check.static_reached);
   EXPECT_GT(off.summary.residuals.force, 0.1);
+  // Every force attractive (the force on id2 given as the one on id1): all set to 0, not static.
+  const auto pulled = analysis::build_imported_packing<3>(cubic_lattice(4, 1.0, 0.51, -2.0), settings(0.3));
+  EXPECT_EQ(pulled.check.attractive, 192u);
+  EXPECT_FALSE(pulled.check.static_reached);
+  EXPECT_NE(pulled.check.warnings.back().find("is the force the one on id1?"), std::string::npos);
 }
 
 TEST(import_packing, two_dimensions_from_equal_z) {

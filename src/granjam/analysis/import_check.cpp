@@ -237,7 +237,10 @@ ImportedPacking<D> build_imported_packing(const io::ImportedState& s, const Impo
   out.summary = summarize_network(network_from_packing(p), settings.mu, settings.force_threshold,
                                   settings.rattler_min_contacts, settings.sliding_tolerance);
   const auto& res = out.summary.residuals;
-  check.static_reached = check.kept > 0 && res.force <= settings.force_tolerance && res.torque <= settings.torque_tolerance;
+  // No force-bearing backbone (no contacts, or every force zero or attractive) is not static: the
+  // residuals, relative to a zero <F_n>, say nothing then.
+  check.static_reached = out.summary.rattlers.backbone_contacts > 0 && res.force <= settings.force_tolerance &&
+                         res.torque <= settings.torque_tolerance;
 
   // --- warnings -----------------------------------------------------------------------------------
   auto& w = check.warnings;
@@ -258,9 +261,11 @@ ImportedPacking<D> build_imported_packing(const io::ImportedState& s, const Impo
                             2 * check.attractive > check.kept ? ": most are attractive, is the force the one on id1? "
                                                                 "(--local-columns)"
                                                               : ""));
-  if (check.normal_misalignment && *check.normal_misalignment > 1e-6)
-    w.push_back(fmt::format("listed normal forces deviate from the branch vector by a sine of up to {:.3g}: columns or "
-                            "conventions do not match (--local-columns)",
+  // A wrong column or sign gives sines of order 1; a code that lists the forces of the positions
+  // of the step before (YADE) gives about its strain per step.
+  if (check.normal_misalignment && *check.normal_misalignment > 1e-3)
+    w.push_back(fmt::format("listed normal forces deviate from the branch vector by a sine of up to {:.3g}: the "
+                            "columns or sign conventions do not match the source's (--local-columns)",
                             *check.normal_misalignment));
   if (check.out_of_plane && *check.out_of_plane > 1e-9)
     w.push_back(fmt::format("2D: listed forces have out-of-plane parts up to {:.3g} |F| (dropped)", *check.out_of_plane));

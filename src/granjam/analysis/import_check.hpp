@@ -43,7 +43,7 @@ struct ImportCheck {
   std::optional<double> normal_misalignment;   ///< largest sine between a listed normal part and the branch vector
   std::optional<double> out_of_plane;          ///< 2D: largest |F_z| / |F| of a listed force
   std::size_t sliding = 0;                     ///< kept contacts at the Coulomb limit
-  bool static_reached = false;                 ///< force and torque residuals within the tolerances
+  bool static_reached = false;                 ///< a backbone, and force and torque residuals within the tolerances
   std::vector<std::string> warnings;           ///< one line each
 };
 
