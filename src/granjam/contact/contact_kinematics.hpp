@@ -26,22 +26,23 @@ struct PairArms {
 
 /// Pair (i, j) with minimum-image separation r = x_j - x_i (|r| < R_i + R_j) and the
 /// translational relative velocity u = v_j - v_i + edot . r (edot . r: the affine image velocity
-/// of the box flow), spins w, radii R and masses m. Relative surface velocity at the contact point:
+/// of the box flow), spins w, radii R and the pair's R* and m* (effective_harmonic of the radii
+/// and of the masses). Relative surface velocity at the contact point:
 ///   v_rel = u - (a_i omega_i + a_j omega_j) x n,   a = R - delta/2.
 /// Branch-free, so that the batched contact loop vectorises it.
 template <int D>
 GRANJAM_INLINE ContactKinematics<D> pair_contact_kinematics(const Vec<D>& r, const Vec<D>& translational_velocity,
                                                             const Angular<D>& spin_i, const Angular<D>& spin_j,
-                                                            double radius_i, double radius_j, double mass_i,
-                                                            double mass_j, PairArms& arms) {
+                                                            double radius_i, double radius_j, double radius_eff,
+                                                            double mass_eff, PairArms& arms) {
   ContactKinematics<D> k;
   const double dist = std::sqrt(dot(r, r));
   k.overlap = radius_i + radius_j - dist;
   k.normal = r * (1.0 / dist);
   arms.first = radius_i - 0.5 * k.overlap;
   arms.second = radius_j - 0.5 * k.overlap;
-  k.radius_eff = effective_harmonic(radius_i, radius_j);
-  k.mass_eff = effective_harmonic(mass_i, mass_j);
+  k.radius_eff = radius_eff;
+  k.mass_eff = mass_eff;
   k.relative_velocity = translational_velocity - cross(arms.first * spin_i + arms.second * spin_j, k.normal);
   if constexpr (D == 3) k.twist_rate = 0.5 * dot(spin_i + spin_j, k.normal);
   return k;
@@ -52,7 +53,8 @@ template <int D>
 GRANJAM_INLINE ContactKinematics<D> pair_contact_kinematics(const Vec<D>& r, const Vec<D>& image_velocity, const GrainView<D>& i,
                                              const GrainView<D>& j, PairArms& arms) {
   return pair_contact_kinematics<D>(r, j.velocity - i.velocity + image_velocity, i.angular_velocity,
-                                    j.angular_velocity, i.radius, j.radius, i.mass, j.mass, arms);
+                                    j.angular_velocity, i.radius, j.radius, effective_harmonic(i.radius, j.radius),
+                                    effective_harmonic(i.mass, j.mass), arms);
 }
 
 /// Grain on a static rigid wall: `normal` points from the grain to the wall, the lever arm is

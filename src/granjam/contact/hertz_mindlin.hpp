@@ -127,9 +127,12 @@ GRANJAM_INLINE Vec<D> carry_tangential_history(const TangentialHistory<D>& h, co
   f -= fn * k.normal;
   const double projected2 = magnitude2 - fn * fn;
   const bool kept = projected2 > 1e-30 * magnitude2;  // false for a zero spring as well
-  double scale = std::sqrt(magnitude2 / (kept ? projected2 : 1.0));
+  // scale = sqrt(|F|^2 / |F_projected|^2) times a/a_prev when unloading, as one square root of
+  // one quotient (a division fewer in the vectorised loop).
   const bool unloading = contact_radius < h.contact_radius;
-  scale *= unloading ? contact_radius / (unloading ? h.contact_radius : 1.0) : 1.0;
+  const double numerator = unloading ? magnitude2 * (contact_radius * contact_radius) : magnitude2;
+  const double denominator = (kept ? projected2 : 1.0) * (unloading ? h.contact_radius * h.contact_radius : 1.0);
+  const double scale = std::sqrt(numerator / denominator);
   f *= kept ? scale : 0.0;
   if constexpr (D == 3) f = f * twist.cos + cross(k.normal, f) * twist.sin;
   return f;

@@ -136,6 +136,8 @@ void Engine<D>::rebuild_neighbors() {
   }
   neighbors_ = std::move(fresh);
   contacts_ = std::move(carried);
+  contacts_.set_pair_constants(neighbors_.first_data(), neighbors_.second_data(), particles_.radius.data(),
+                               particles_.mass.data());
   views_valid_ = false;
   ++neighbor_builds_;
 }
@@ -197,10 +199,9 @@ void Engine<D>::compute_forces(double history_dt, double half_kick) {
       const std::size_t s = static_cast<std::size_t>(code >= 0 ? code : ~code);
       // (M8): torque (R_p - delta/2) n x F_t on either grain of the pair.
       const double arm = radius[p] - 0.5 * contacts_.overlap[s];
-      if (code >= 0)
-        force += contacts_.force_on_first(s);
-      else
-        force -= contacts_.force_on_first(s);
+      // +F on the first grain, -F on the second; a multiplication by -1 is exact, so this is
+      // the subtraction's bits without the unpredictable branch.
+      force += (code >= 0 ? 1.0 : -1.0) * contacts_.force_on_first(s);
       torque += arm * contacts_.normal_cross_tangential_of(s);
     }
     for (std::size_t wi = 0; wi < n_walls; ++wi) {
@@ -258,7 +259,7 @@ void Engine<D>::kick_and_drift(double dt) {
     p.angular_velocity[i] += (half_dt * p.inverse_inertia[i]) * p.torque[i];
     Vec<D> xi = p.position[i] + dt * p.velocity[i];
     if (deforming) xi = hadamard(xi, stretch);  // affine remap: x -> x L(t+dt)/L(t)
-    p.position[i] = box_.wrap(xi);
+    p.position[i] = box_.wrap_after_step(xi);
   }
 }
 
@@ -349,6 +350,8 @@ void Engine<D>::restore_dynamics(io::BinaryReader& in) {
     contacts_.set_slot(s, slots[s]);
     contacts_.set_history(s, histories[s]);
   }
+  contacts_.set_pair_constants(neighbors_.first_data(), neighbors_.second_data(), particles_.radius.data(),
+                               particles_.mass.data());
   views_valid_ = false;
   if (in.get<std::uint64_t>() != walls_.size()) throw std::runtime_error("the checkpoint has other walls");
   in.get_vector(wall_contacts_);

@@ -24,8 +24,6 @@ struct PairBatch {
   alignas(64) double spin_second[A][kBlockPairs];
   alignas(64) double radius_first[kBlockPairs];
   alignas(64) double radius_second[kBlockPairs];
-  alignas(64) double mass_first[kBlockPairs];
-  alignas(64) double mass_second[kBlockPairs];
   alignas(64) double new_spring[D][kBlockPairs];
   alignas(64) double new_spring_radius[kBlockPairs];
   alignas(64) double twist_angle[kBlockPairs];  ///< of touching pairs, else 0
@@ -43,6 +41,8 @@ struct ContactRows {
   double* sliding;
   double* spring[D];
   double* spring_radius;
+  const double* radius_eff;
+  const double* mass_eff;
 
   ContactRows(ContactArrays<D>& c, std::size_t begin) {
     for (int k = 0; k < D; ++k) {
@@ -54,6 +54,8 @@ struct ContactRows {
     overlap = c.overlap.data() + begin;
     sliding = c.sliding.data() + begin;
     spring_radius = c.spring_radius.data() + begin;
+    radius_eff = c.radius_eff.data() + begin;
+    mass_eff = c.mass_eff.data() + begin;
   }
 };
 
@@ -102,7 +104,7 @@ GRANJAM_INLINE void evaluate_lane(PairBatch<D>& b, const ContactRows<D>& c, std:
   PairArms arms;
   const ContactKinematics<D> kin = pair_contact_kinematics<D>(
       r, load_vec<D>(b.velocity, l), load_angular<D>(b.spin_first, l), load_angular<D>(b.spin_second, l), radius_i,
-      radius_j, b.mass_first[l], b.mass_second[l], arms);
+      radius_j, c.radius_eff[l], c.mass_eff[l], arms);
   TwistRotation twist;
   if constexpr (D == 3) {
     const double angle = kin.twist_rate * dt;
@@ -133,8 +135,10 @@ GRANJAM_INLINE void evaluate_lane(PairBatch<D>& b, const ContactRows<D>& c, std:
 /// for the twist; touching lanes whose twist angle is beyond the series' range are redone with
 /// libm's sin and cos. Then the new springs replace the old. True on a runaway.
 template <int D, FrictionRegime F>
-__attribute__((noinline)) bool evaluate_lanes(PairBatch<D>& b, const ContactRows<D>& c, std::size_t lanes,
-                                              const ContactLawParams& law, double dt, double overlap_limit) {
+__attribute__((noinline)) bool evaluate_lanes(PairBatch<D>& b, const ContactRows<D> c, std::size_t lanes,
+                                              const ContactLawParams law, double dt, double overlap_limit) {
+  // c and law by value: their pointers and constants are loop invariants the compiler can keep in
+  // registers (through references it would reload them, and address every lane by a gather).
 #pragma GCC ivdep
   for (std::size_t l = 0; l < lanes; ++l) evaluate_lane<D, F>(b, c, l, law, dt, overlap_limit, false);
   if constexpr (D == 3 && F != FrictionRegime::frictionless) {
@@ -174,8 +178,6 @@ GRANJAM_SCALAR_LOOPS std::size_t stage_block(const PairForceInputs<D>& in, std::
     store_angular<D>(b.spin_second, l, in.angular_velocity[j]);
     b.radius_first[l] = in.radius[i];
     b.radius_second[l] = in.radius[j];
-    b.mass_first[l] = in.mass[i];
-    b.mass_second[l] = in.mass[j];
   }
   // Padding lanes repeat lane 0 (finite inputs; their results land in the arrays' padding).
   const std::size_t padded = (lanes + kLaneWidth - 1) / kLaneWidth * kLaneWidth;
@@ -190,8 +192,6 @@ GRANJAM_SCALAR_LOOPS std::size_t stage_block(const PairForceInputs<D>& in, std::
     }
     b.radius_first[l] = b.radius_first[0];
     b.radius_second[l] = b.radius_second[0];
-    b.mass_first[l] = b.mass_first[0];
-    b.mass_second[l] = b.mass_second[0];
   }
   return padded;
 }

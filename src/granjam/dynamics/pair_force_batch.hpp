@@ -18,6 +18,7 @@
 #include "granjam/contact/hertz_mindlin.hpp"
 #include "granjam/geometry/periodic_box.hpp"
 #include "granjam/geometry/vec.hpp"
+#include "granjam/material/material.hpp"
 #include "granjam/util/aligned_allocator.hpp"
 
 namespace granjam {
@@ -50,6 +51,9 @@ struct ContactArrays {
   Array sliding;                  ///< 1 at the Coulomb cap, else 0
   Array spring;                   ///< D rows: the Mindlin spring's elastic force
   Array spring_radius;            ///< its contact radius; 0 marks no history
+  // Constants of the pair, set when the list is built (set_pair_constants):
+  Array radius_eff;  ///< R* = R_i R_j / (R_i + R_j)
+  Array mass_eff;    ///< m* = m_i m_j / (m_i + m_j)
 
   /// m listed pairs, every entry zero.
   void assign_zero(std::size_t m) {
@@ -62,6 +66,15 @@ struct ContactArrays {
     sliding.assign(stride, 0.0);
     spring.assign(D * stride, 0.0);
     spring_radius.assign(stride, 0.0);
+    radius_eff.assign(stride, 1.0);  // padding stays finite
+    mass_eff.assign(stride, 1.0);
+  }
+  /// R* and m* of every listed pair (first[s], second[s]).
+  void set_pair_constants(const int* first, const int* second, const double* radius, const double* mass) {
+    for (std::size_t s = 0; s < count; ++s) {
+      radius_eff[s] = effective_harmonic(radius[first[s]], radius[second[s]]);
+      mass_eff[s] = effective_harmonic(mass[first[s]], mass[second[s]]);
+    }
   }
   Vec<D> force_on_first(std::size_t s) const {
     Vec<D> f;
@@ -101,7 +114,8 @@ struct ContactArrays {
   }
   std::size_t memory_bytes() const {
     return sizeof(double) * (force.capacity() + normal_cross_tangential.capacity() + normal_force.capacity() +
-                             overlap.capacity() + sliding.capacity() + spring.capacity() + spring_radius.capacity());
+                             overlap.capacity() + sliding.capacity() + spring.capacity() + spring_radius.capacity() +
+                             radius_eff.capacity() + mass_eff.capacity());
   }
 };
 

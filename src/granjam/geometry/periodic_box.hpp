@@ -64,6 +64,20 @@ class PeriodicBox {
     return x;
   }
 
+  /// wrap() for a position that is at most one length outside [0, L_k) (a grain after one
+  /// step's drift): one conditional add or subtract instead of a division, with the same result;
+  /// anything else (farther, or a rounding at the edge) goes through wrap().
+  Vec<D> wrap_after_step(const Vec<D>& x) const {
+    Vec<D> y;
+    bool inside = true;
+    for (int k = 0; k < D; ++k) {
+      const double l = lengths_[k];
+      y[k] = x[k] + (x[k] < 0.0 ? l : 0.0) - (x[k] >= l ? l : 0.0);
+      inside = inside & (y[k] >= 0.0) & (y[k] < l);
+    }
+    return inside ? y : wrap(x);
+  }
+
   /// Factor by which each length changes over dt: L(t + dt) = L(t) exp(edot dt).
   Vec<D> deformation_factors(double dt) const {
     Vec<D> f;

@@ -165,16 +165,19 @@ bool VerletList<D>::needs_rebuild(const std::vector<Vec<D>>& position, const Per
   double stretch = 1e300;
   for (int k = 0; k < D; ++k) stretch = std::fmin(stretch, box.lengths()[k] / reference_lengths_[k]);
   double max_disp2 = 0.0;
-  bool finite = true;
+  // The sum only tells whether every displacement is finite (a NaN or inf propagates into it; a
+  // sum of finite squares below L^2 cannot overflow), so its order does not matter; unlike a
+  // flag it lets the loop vectorise.
+  double sum_disp2 = 0.0;
   const std::size_t n = position.size();
-#pragma omp parallel for schedule(static) reduction(max : max_disp2) reduction(&& : finite) if (n > kParallelThreshold)
+#pragma omp parallel for schedule(static) reduction(max : max_disp2) reduction(+ : sum_disp2) if (n > kParallelThreshold)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec<D> d = box.minimum_image(position[i] - hadamard(reference_reduced_[i], box.lengths()));
     const double d2 = dot(d, d);
-    finite = finite && std::isfinite(d2);
+    sum_disp2 += d2;
     max_disp2 = d2 > max_disp2 ? d2 : max_disp2;
   }
-  if (!finite) throw BlowUpError("a grain position became non-finite (NaN or inf)");
+  if (!std::isfinite(sum_disp2)) throw BlowUpError("a grain position became non-finite (NaN or inf)");
   return stretch * cutoff_ - 2.0 * std::sqrt(max_disp2) < contact_range_;
 }
 
