@@ -93,7 +93,9 @@ void run(const SimulateOptions& o) {
   const double phi = volume_fraction(engine.particles(), engine.box());
   const std::size_t contacts = touching_pairs(engine);
   std::size_t sliding = 0;
-  for (const auto& s : engine.slots()) sliding += (s.overlap > 0.0 && s.sliding) ? 1 : 0;
+  const auto& pair_state = engine.contacts();
+  for (std::size_t s = 0; s < pair_state.count; ++s)
+    sliding += (pair_state.overlap[s] > 0.0 && pair_state.sliding[s] != 0.0) ? 1 : 0;
   const double largest_overlap = max_overlap(engine);
   const Stress<D> sigma = stress(engine);
   const KineticEnergy kinetic = kinetic_energy(engine.particles());

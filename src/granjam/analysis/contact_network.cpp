@@ -32,21 +32,20 @@ void require_pairs_in_range(std::size_t grain_count, const std::vector<std::arra
 template <int D>
 ContactNetwork<D> network_from_engine(const Engine<D>& e) {
   const auto& p = e.particles();
-  const auto& slots = e.slots();
+  const ContactArrays<D>& c = e.contacts();
   const auto& nb = e.neighbors();
   ContactNetwork<D> net;
   net.box = e.box();
   net.position = p.position;
   net.radius = p.radius;
-  for (std::size_t s = 0; s < slots.size(); ++s) {
-    const ContactSlot<D>& slot = slots[s];
-    if (!(slot.overlap > 0.0)) continue;  // a listed pair that does not touch
+  for (std::size_t s = 0; s < c.count; ++s) {
+    if (!(c.overlap[s] > 0.0)) continue;  // a listed pair that does not touch
     const auto i = static_cast<std::uint32_t>(nb.first(s));
     const auto j = static_cast<std::uint32_t>(nb.second(s));
     net.pairs.push_back({i, j});
-    net.normal_force.push_back(slot.normal_force);
+    net.normal_force.push_back(c.normal_force[s]);
     net.tangential_force.push_back(slot_tangential_force(e, s));
-    net.sliding.push_back(slot.sliding ? 1 : 0);
+    net.sliding.push_back(c.sliding[s] != 0.0 ? 1 : 0);
   }
   return net;
 }

@@ -313,8 +313,15 @@ void Engine<D>::save_state(io::BinaryWriter& out) const {
   out.put(box_.strain_rate());
   particles_.for_each_array([&](const auto& field) { out.put_vector(field); });
   neighbors_.save_state(out);
-  out.put_vector(slots());
-  out.put_vector(histories());
+  // The checkpoint keeps one ContactSlot and one TangentialHistory per listed pair.
+  std::vector<ContactSlot<D>> slots(contacts_.count);
+  std::vector<TangentialHistory<D>> histories(contacts_.count);
+  for (std::size_t s = 0; s < contacts_.count; ++s) {
+    slots[s] = contacts_.slot(s);
+    histories[s] = contacts_.history(s);
+  }
+  out.put_vector(slots);
+  out.put_vector(histories);
   out.put<std::uint64_t>(walls_.size());
   out.put_vector(wall_contacts_);
   out.put(settings_.time_step);

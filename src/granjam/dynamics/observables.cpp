@@ -18,12 +18,12 @@ template <int D>
 ElasticEnergy elastic_energy(const Engine<D>& e) {
   ElasticEnergy u;
   const auto& p = e.particles();
-  const auto& slots = e.slots();
-  for (std::size_t s = 0; s < slots.size(); ++s) {
-    if (!(slots[s].overlap > 0.0)) continue;
+  const ContactArrays<D>& c = e.contacts();
+  for (std::size_t s = 0; s < c.count; ++s) {
+    if (!(c.overlap[s] > 0.0)) continue;
     const double r_eff = effective_harmonic(p.radius[e.neighbors().first(s)], p.radius[e.neighbors().second(s)]);
-    u.normal += hertz_normal_energy(e.pair_law().youngs_eff, r_eff, slots[s].overlap);
-    u.tangential += mindlin_tangential_energy(e.histories()[s], e.pair_law().shear_eff);
+    u.normal += hertz_normal_energy(e.pair_law().youngs_eff, r_eff, c.overlap[s]);
+    u.tangential += mindlin_tangential_energy(c.history(s), e.pair_law().shear_eff);
   }
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::size_t w = 0; w < e.walls().size(); ++w) {
@@ -66,11 +66,11 @@ template <int D>
 Stress<D> stress(const Engine<D>& e) {
   Stress<D> s;
   const auto& p = e.particles();
-  const auto& slots = e.slots();
-  s.contact = love_weber_contact_stress<D>(e.box().volume(), slots.size(), [&](std::size_t c, Vec<D>& r, Vec<D>& f) {
-    if (!(slots[c].overlap > 0.0)) return false;
+  const ContactArrays<D>& contacts = e.contacts();
+  s.contact = love_weber_contact_stress<D>(e.box().volume(), contacts.count, [&](std::size_t c, Vec<D>& r, Vec<D>& f) {
+    if (!(contacts.overlap[c] > 0.0)) return false;
     r = e.box().minimum_image(p.position[e.neighbors().second(c)] - p.position[e.neighbors().first(c)]);
-    f = -slots[c].force_on_first;
+    f = -contacts.force_on_first(c);
     return true;
   });
   const double inv_volume = 1.0 / e.box().volume();
@@ -90,14 +90,16 @@ double volume_fraction(const Particles<D>& p, const PeriodicBox<D>& box) {
 template <int D>
 double max_overlap(const Engine<D>& e) {
   double m = 0.0;
-  for (const auto& slot : e.slots()) m = std::fmax(m, slot.overlap);
+  const ContactArrays<D>& c = e.contacts();
+  for (std::size_t s = 0; s < c.count; ++s) m = std::fmax(m, c.overlap[s]);
   return m;
 }
 
 template <int D>
 std::size_t touching_pairs(const Engine<D>& e) {
   std::size_t n = 0;
-  for (const auto& slot : e.slots()) n += slot.overlap > 0.0 ? 1 : 0;
+  const ContactArrays<D>& c = e.contacts();
+  for (std::size_t s = 0; s < c.count; ++s) n += c.overlap[s] > 0.0 ? 1 : 0;
   for (std::size_t i = 0; i < e.particles().size(); ++i)
     for (std::size_t w = 0; w < e.walls().size(); ++w) n += e.wall_contact(i, w).overlap > 0.0 ? 1 : 0;
   return n;

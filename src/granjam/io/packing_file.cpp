@@ -608,7 +608,7 @@ ChecksumCheck verify_checksum(const Packing<D>& p) {
 template <int D>
 PackingContacts<D> contacts_from_engine(const Engine<D>& e) {
   const auto& p = e.particles();
-  const auto& slots = e.slots();
+  const ContactArrays<D>& engine_contacts = e.contacts();
   const auto& nb = e.neighbors();
   const std::size_t n = p.size();
 
@@ -624,9 +624,8 @@ PackingContacts<D> contacts_from_engine(const Engine<D>& e) {
     bool sliding;
   };
   std::vector<Item> items;
-  for (std::size_t s = 0; s < slots.size(); ++s) {
-    const ContactSlot<D>& slot = slots[s];
-    if (!(slot.overlap > 0.0)) continue;
+  for (std::size_t s = 0; s < engine_contacts.count; ++s) {
+    if (!(engine_contacts.overlap[s] > 0.0)) continue;
     const auto a = static_cast<std::size_t>(nb.first(s));
     const auto b = static_cast<std::size_t>(nb.second(s));
     Vec<D> ft = slot_tangential_force(e, s);
@@ -635,7 +634,7 @@ PackingContacts<D> contacts_from_engine(const Engine<D>& e) {
       std::swap(i, j);
       ft = -ft;
     }
-    items.push_back(Item{i, j, slot.normal_force, ft, slot.sliding});
+    items.push_back(Item{i, j, engine_contacts.normal_force[s], ft, engine_contacts.sliding[s] != 0.0});
   }
   std::sort(items.begin(), items.end(),
             [](const Item& x, const Item& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
