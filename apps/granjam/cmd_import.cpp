@@ -101,8 +101,9 @@ template <int D>
 void run(const ImportOptions& o, const io::ImportedState& state, double mu, const analysis::ImportSettings& settings) {
   analysis::ImportedPacking<D> imported = analysis::build_imported_packing<D>(state, settings);
   io::Packing<D>& packing = imported.packing;
-  for (auto& [k, v] : material_metadata(o, state, mu).numbers) packing.metadata.numbers[k] = v;
-  for (auto& [k, v] : material_metadata(o, state, mu).strings) packing.metadata.strings[k] = v;
+  const io::PackingMetadata material = material_metadata(o, state, mu);
+  for (const auto& [k, v] : material.numbers) packing.metadata.numbers[k] = v;
+  for (const auto& [k, v] : material.strings) packing.metadata.strings[k] = v;
   io::write_packing<D>(o.output, packing);
 
   const analysis::ImportCheck& c = imported.check;
