@@ -12,6 +12,7 @@ function(granjam_test name label)
 endfunction()
 
 granjam_test(test_contact_law unit unit/test_contact_law.cpp)
+granjam_test(test_pair_force_batch unit unit/test_pair_force_batch.cpp)
 granjam_test(test_restitution_map unit unit/test_restitution_map.cpp)
 granjam_test(test_neighbor_list unit unit/test_neighbor_list.cpp)
 granjam_test(test_impacts physics physics/test_impacts.cpp)
