@@ -53,6 +53,10 @@ set_tests_properties(cli_import PROPERTIES LABELS cli ENVIRONMENT OMP_NUM_THREAD
 # computes; a few seconds). Skipped when Debian's lammps (lmp) is not installed (.ci/run installs it).
 add_test(NAME import_lammps COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_import_lammps.sh $<TARGET_FILE:granjam>)
 set_tests_properties(import_lammps PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
+# granjam import of a packing LIGGGHTS makes in the test (a few seconds). Skipped when Debian's
+# liggghts is not installed (.ci/run tries to install it).
+add_test(NAME import_liggghts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_import_liggghts.sh $<TARGET_FILE:granjam>)
+set_tests_properties(import_liggghts PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
 # granjam import of packings YADE makes in the test, exported with the lines of docs/import.md (a few
 # seconds). Skipped when Debian's yade is not installed (.ci/run tries to install it).
 add_test(NAME import_yade COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_import_yade.sh $<TARGET_FILE:granjam>

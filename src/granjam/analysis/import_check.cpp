@@ -248,6 +248,10 @@ ImportedPacking<D> build_imported_packing(const io::ImportedState& s, const Impo
     w.push_back(fmt::format("positions are written with as few as {} significant digits: overlaps below about 1e-{} "
                             "of the box are lost (write dumps with dump_modify format float %.17g)",
                             s.position_digits, s.position_digits));
+  if (s.box_digits < 10)
+    w.push_back(fmt::format("the box bounds are written with {} significant digits (LIGGGHTS dumps write %g): phi and "
+                            "the pressure are known to about 1e-{} relative",
+                            s.box_digits, s.box_digits));
   if (check.missing > 0)
     w.push_back(fmt::format("{} touching pairs (largest overlap {:.3g} <R>) are not in {}: they are not in the packing",
                             check.missing, check.max_missing_overlap, s.contacts_file));

@@ -86,6 +86,7 @@ void grains_from_dump(ImportedState& s, const DumpFrame& f) {
   s.hi = f.hi;
   s.boundary = f.boundary;
   s.box_line = f.box_line;
+  s.box_digits = f.box_digits;
   const std::size_t id = require_column(path, t, "id", " (dump custom ... id x y z radius ...)");
   std::array<std::optional<AxisColumns>, 3> axis;
   std::vector<std::size_t> position_columns;

@@ -44,6 +44,7 @@ struct ImportedState {
   /// Material constants found in the source (YADE directives): mu, youngs_modulus, ...
   std::map<std::string, double> material;
   int position_digits = 17;  ///< significant digits the positions were written with
+  int box_digits = 17;       ///< significant digits the box bounds were written with
   int force_digits = 17;     ///< significant digits the forces were written with
 };
 

@@ -1,5 +1,6 @@
 #include "granjam/io/lammps_dump.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -129,6 +130,11 @@ class DumpReader {
       }
       f.lo[k] = *lo;
       f.hi[k] = *hi;
+      int digits = 0;  // a bound of 0, or an integer (exact), says nothing about the precision
+      for (int b = 0; b < 2; ++b)
+        if (to_double(t[b]) != 0.0 && t[b].find_first_of(".eE") != std::string_view::npos)
+          digits = std::max(digits, significant_digits(t[b]));
+      if (digits > 0) f.box_digits = std::min(f.box_digits, digits);
     }
 
     const char* section = f.local ? "ENTRIES" : "ATOMS";

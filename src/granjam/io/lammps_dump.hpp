@@ -29,6 +29,7 @@ struct DumpFrame {
   /// header names none (old LAMMPS versions).
   std::array<std::string, 3> boundary;
   std::size_t box_line = 0;
+  int box_digits = 17;  ///< significant digits of the box bounds as written (LIGGGHTS writes 6)
   NumericTable table;
 };
 
