@@ -22,3 +22,11 @@ expect_error() {
   if [ -s "$out" ]; then fail "'$*' wrote to stdout on error"; return; fi
   passed=$((passed + 1))
 }
+
+# require_program PROGRAM PACKAGE: exit 77 (CTest: skipped) with a message when PROGRAM is missing.
+require_program() {
+  if ! command -v "$1" >/dev/null 2>&1; then
+    echo "SKIP: '$1' (Debian package $2) is not installed; .ci/run installs it with apt-get when it can. Not checked: $3"
+    exit 77
+  fi
+}

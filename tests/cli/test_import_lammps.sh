@@ -12,11 +12,9 @@
 # Usage: test_import_lammps.sh PATH/TO/granjam
 set -u
 granjam=$1
-if ! command -v lmp >/dev/null 2>&1; then
-  echo "SKIP: LAMMPS ('lmp', Debian package lammps) is not installed; .ci/run installs it with apt-get. The import of real LAMMPS output is not checked."
-  exit 77
-fi
 source "$(dirname "$0")/cli_lib.sh"
+require_program lmp lammps "the import of real LAMMPS output"
+compare="$python $(dirname "$0")/import_compare.py"
 
 # Shared by both runs: the computes LAMMPS measures with (phi is defined by each run) and the
 # snapshot: run 0 with the two dumps the import reads, files named after ${snap}.
@@ -35,7 +33,7 @@ dump_modify sa format float %.17g
 dump sc all local 1 ${snap}_pairs.dump c_pl[1] c_pl[2] c_pf[1] c_pf[2] c_pf[3] c_pf[4] c_pf[5] c_pf[6]
 dump_modify sc format float %.17g
 run 0
-print "CHECK ${snap} zall $(v_zall:%.17g) phi $(v_phi:%.17g) pv $(c_pv:%.17g)"
+print "CHECK ${snap} zall $(v_zall:%.17g) phi $(v_phi:%.17g) p $(c_pv:%.17g)"
 write_data ${snap}.data
 undump sa
 undump sc
@@ -136,31 +134,9 @@ for run in 3d 2d; do
     fail "LAMMPS run $run failed: $(tail -5 "$work/log.$run")"
 done
 
-# compare IMPORT_JSON LAMMPS_LOG DIM: z_all, phi and pressure against LAMMPS's computes (the
-# CHECK line of the snapshot named DIM).
-compare() {
-  $python - "$@" <<'PY'
-import json, re, sys
-j = json.load(open(sys.argv[1]))
-dim = int(sys.argv[3])
-m = re.search(rf"^CHECK {dim}d zall (\S+) phi (\S+) pv (\S+)", open(sys.argv[2]).read(), re.M)
-zall, phi, pv = map(float, m.groups())
-assert j["dim"] == dim, j["dim"]
-assert abs(j["z_all"] - zall) < 1e-12, ("z_all", j["z_all"], zall)
-assert abs(j["phi"] - phi) < 1e-12 * phi, ("phi", j["phi"], phi)
-assert abs(j["pressure"] - pv) < 1e-9 * pv, ("pressure", j["pressure"], pv)
-assert j["contacts_missing"] == 0 and j["listed_not_touching_with_force"] == 0 and j["attractive_contacts"] == 0, j
-assert j["contacts"] == j["contacts_geometric"] and j["normal_misalignment"] < 1e-12, j
-print(f"  {dim}D: z_all {j['z_all']:.6f} (LAMMPS {zall:.6f}), phi {j['phi']:.6f} (LAMMPS {phi:.6f}), "
-      f"pressure {j['pressure']:.9g} (LAMMPS virial {pv:.9g}), z {j['z']:.4f}, "
-      f"force residual {j['force_residual']:.2e}, torque residual {j['torque_residual']:.2e}, static {j['static']}")
-PY
-}
-
 if "$granjam" import lammps "$work/3d_atoms.dump" "$work/3d_pairs.dump" --mu 0.5 --youngs-modulus 70e9 --poisson 0.2 \
     --restitution 0.5 -o "$work/lammps3d.h5" --json >"$work/3d.json" 2>"$err" &&
-  compare "$work/3d.json" "$work/log.3d" 3 &&
-  $python -c 'import json, sys; j = json.load(open(sys.argv[1])); assert j["static"] and j["force_residual"] < 1e-6, j' "$work/3d.json"; then
+  $compare "$work/3d.json" "$work/log.3d" 3d --code LAMMPS --static yes --max-normal-sine 1e-12 --max-residual 1e-6; then
   passed=$((passed + 1))
 else
   fail "3D LAMMPS packing: $(cat "$err") $(head -c 800 "$work/3d.json")"
@@ -212,7 +188,7 @@ else
 fi
 # 2D (dimension 2, z = 0): granjam dim 2.
 if "$granjam" import lammps "$work/2d_atoms.dump" "$work/2d_pairs.dump" --mu 0.3 -o "$work/lammps2d.h5" --json >"$work/2d.json" 2>"$err" &&
-  compare "$work/2d.json" "$work/log.2d" 2 &&
+  $compare "$work/2d.json" "$work/log.2d" 2d --code LAMMPS --dim 2 --static yes --max-normal-sine 1e-12 &&
   "$granjam" info "$work/lammps2d.h5" --json >"$out" 2>>"$err" &&
   $python -c 'import json, sys; assert json.load(open(sys.argv[1]))["dim"] == 2' "$out"; then
   passed=$((passed + 1))

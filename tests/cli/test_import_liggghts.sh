@@ -9,11 +9,8 @@
 # Usage: test_import_liggghts.sh PATH/TO/granjam
 set -u
 granjam=$1
-if ! command -v liggghts >/dev/null 2>&1; then
-  echo "SKIP: LIGGGHTS ('liggghts', Debian package liggghts) is not installed; .ci/run installs it with apt-get. The import of real LIGGGHTS output is not checked."
-  exit 77
-fi
 source "$(dirname "$0")/cli_lib.sh"
+require_program liggghts liggghts "the import of real LIGGGHTS output"
 
 cat >"$work/in.lig" <<'LIG'
 variable N  equal 200
@@ -62,31 +59,17 @@ dump_modify a format "%d %d %.17g %.17g %.17g %d %d %d %.17g %.17g %.17g %.17g %
 dump c all local 1 pairs.dump c_pgl[1] c_pgl[2] c_pgl[3] c_pgl[4] c_pgl[5] c_pgl[6]
 dump_modify c format "%.17g %.17g %.17g %.17g %.17g %.17g"
 run 0
-print "CHECK zall $(v_zall) phi $(v_phi) pv $(c_pv)"
+print "CHECK lig zall $(v_zall) phi $(v_phi) p $(c_pv)"
 LIG
 # (LIGGGHTS writes progress to the screen unconditionally: -screen none crashes it.)
 (cd "$work" && timeout 300 liggghts -in in.lig -log log.lig) >"$work/screen.txt" 2>&1 ||
   fail "LIGGGHTS run failed: $(tail -5 "$work/log.lig")"
 
 if "$granjam" import liggghts "$work/atoms.dump" "$work/pairs.dump" --mu 0.5 -o "$work/lig.h5" --json >"$out" 2>"$err" &&
-  $python - "$out" "$work/log.lig" <<'PY'
-import json, re, sys
-j = json.load(open(sys.argv[1]))
-m = re.search(r"^CHECK zall (\S+) phi (\S+) pv (\S+)", open(sys.argv[2]).read(), re.M)
-zall, phi, pv = map(float, m.groups())
-assert j["dim"] == 3 and j["n"] == 200, j
-assert abs(j["z_all"] - zall) < 1e-12, ("z_all", j["z_all"], zall)
-# LIGGGHTS writes the box bounds of its dumps with %g (6 digits): phi and the pressure agree to
-# that precision, and the import says so.
-assert abs(j["phi"] - phi) < 1e-5 * phi, ("phi", j["phi"], phi)
-assert abs(j["pressure"] - pv) < 1e-5 * pv, ("pressure", j["pressure"], pv)
-assert any("box bounds are written with 6 significant digits" in w for w in j["warnings"]), j["warnings"]
-assert j["contacts"] == j["contacts_listed"] == j["contacts_geometric"] and j["contacts_missing"] == 0, j
-assert j["attractive_contacts"] == 0 and j["static"], j
-print(f"  LIGGGHTS: z_all {j['z_all']:.6f} (LIGGGHTS {zall:.6f}), phi {j['phi']:.6f} (LIGGGHTS {phi:.6f}), pressure "
-      f"{j['pressure']:.9g} (LIGGGHTS virial {pv:.9g}, relative difference {j['pressure'] / pv - 1:.1e}), {j['contacts']} contacts, force residual "
-      f"{j['force_residual']:.2e}, torque residual {j['torque_residual']:.2e}, static {j['static']}")
-PY
+  # LIGGGHTS writes the box bounds of its dumps with %g (6 digits): phi and the pressure agree to
+  # that precision, and the import says so.
+  $python "$(dirname "$0")/import_compare.py" "$out" "$work/log.lig" lig --code LIGGGHTS --rel-tol 1e-5 --static yes &&
+  $python -c 'import json, sys; w = json.load(open(sys.argv[1]))["warnings"]; assert any("box bounds are written with 6 significant digits" in x for x in w), w' "$out"
 then
   passed=$((passed + 1))
 else

@@ -11,11 +11,8 @@
 set -u
 granjam=$1
 doc=$2
-if ! command -v yade >/dev/null 2>&1; then
-  echo "SKIP: YADE ('yade', Debian package yade) is not installed; the import of real YADE output is not checked."
-  exit 77
-fi
 source "$(dirname "$0")/cli_lib.sh"
+require_program yade yade "the import of real YADE output"
 
 # The export lines of docs/import.md, without their final call.
 $python - "$doc" "$work/export.py" <<'PY' || fail "no export_granjam block in $doc"
@@ -62,23 +59,10 @@ PY
 for state in loose tight; do
   if "$granjam" import yade "$work/${state}_bodies.csv" "$work/${state}_interactions.csv" -o "$work/$state.h5" --json \
       >"$out" 2>"$err" &&
-    $python - "$out" "$work/yade.log" "$state" <<'PY'
-import json, re, sys
-j = json.load(open(sys.argv[1])); state = sys.argv[3]
-m = re.search(rf"^CHECK {state} zall (\S+) phi (\S+) p (\S+) unbalanced (\S+)", open(sys.argv[2]).read(), re.M)
-zall, phi, p, unbalanced = map(float, m.groups())
-assert j["dim"] == 3 and j["n"] == 200 and j["mu"] == 0.4, j
-assert abs(j["z_all"] - zall) < 1e-12, ("z_all", j["z_all"], zall)
-assert abs(j["phi"] - phi) < 1e-12 * phi, ("phi", j["phi"], phi)
-assert abs(j["pressure"] - p) < 1e-9 * p, ("pressure", j["pressure"], p)
-assert j["contacts_missing"] == 0 and j["listed_not_touching"] == 0 and j["attractive_contacts"] == 0, j
-assert j["force_residual"] < 1e-2 and j["torque_residual"] < 1e-2, j   # YADE's signs: a flip gives O(1)
-assert j["static"] == (state == "tight"), (state, j["static"], j["force_residual"], j["torque_residual"])
-print(f"  {state}: z_all {j['z_all']:.4f} (YADE {zall:.4f}), phi {j['phi']:.6f} (YADE {phi:.6f}), pressure "
-      f"{j['pressure']:.9g} (YADE getStress {p:.9g}), force residual {j['force_residual']:.2e} (YADE unbalancedForce "
-      f"{unbalanced:.2e}), torque residual {j['torque_residual']:.2e}, normal sine {j['normal_misalignment']:.1e}, "
-      f"sliding {j['sliding_contacts']}, static {j['static']}")
-PY
+    # YADE's signs: a flipped normalForce makes every contact attractive, a flipped shearForce
+    # leaves force residuals of order 1.
+    $python "$(dirname "$0")/import_compare.py" "$out" "$work/yade.log" "$state" --code YADE --max-residual 1e-2 \
+      --static "$([ "$state" = tight ] && echo yes || echo no)"
   then
     passed=$((passed + 1))
   else
