@@ -104,6 +104,7 @@ void Engine<D>::rebuild_neighbors() {
   VerletList<D> fresh;
   fresh.build(particles_.position, particles_.radius, box_, *settings_.skin);
   // Carry every tangential history over to the new slots.
+  contacts_.release_all_but_springs();
   ContactArrays<D> carried;
   carried.assign_zero(fresh.pair_count());
   if (neighbors_.pair_count() > 0 && new_place.empty()) {

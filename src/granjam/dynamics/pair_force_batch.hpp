@@ -69,6 +69,11 @@ struct ContactArrays {
     radius_eff.assign(stride, 1.0);  // padding stays finite
     mass_eff.assign(stride, 1.0);
   }
+  /// Frees everything but the springs (a list rebuild carries only those; the forces are
+  /// recomputed right after), so that a rebuild never holds two full copies of the state.
+  void release_all_but_springs() {
+    for (Array* a : {&force, &normal_cross_tangential, &normal_force, &overlap, &sliding, &radius_eff, &mass_eff}) Array().swap(*a);
+  }
   /// R* and m* of every listed pair (first[s], second[s]).
   void set_pair_constants(const int* first, const int* second, const double* radius, const double* mass) {
     for (std::size_t s = 0; s < count; ++s) {
