@@ -29,6 +29,37 @@ Angular<D> random_spin(std::mt19937_64& rng, double scale) {
   else return u(rng);
 }
 
+/// Grains and listed pairs of a test, and the loop's inputs pointing at them.
+template <int D>
+struct PairSystem {
+  std::vector<Vec<D>> x, v;
+  std::vector<Angular<D>> w;
+  std::vector<double> radius, mass;
+  std::vector<int> first, second;
+
+  PairForceInputs<D> inputs(const PeriodicBox<D>& box, double mu, double alpha, double dt) const {
+    PairForceInputs<D> in;
+    in.position = x.data();
+    in.velocity = v.data();
+    in.angular_velocity = w.data();
+    in.radius = radius.data();
+    in.mass = mass.data();
+    in.first = first.data();
+    in.second = second.data();
+    in.box = box;
+    in.law = ContactLawParams::make(effective_moduli(Material::glass(), Material::glass()), alpha, mu);
+    in.history_dt = dt;
+    in.overlap_limit = 0.1;
+    return in;
+  }
+  ContactArrays<D> zero_contacts() const {
+    ContactArrays<D> c;
+    c.assign_zero(first.size());
+    c.set_pair_constants(first.data(), second.data(), radius.data(), mass.data());
+    return c;
+  }
+};
+
 template <int D>
 void batch_equals_scalar_law(double mu, std::size_t pairs) {
   std::mt19937_64 rng(20261212 + D + pairs);
@@ -45,10 +76,15 @@ void batch_equals_scalar_law(double mu, std::size_t pairs) {
   }();
   // Two grains per pair, pair s = (2s, 2s+1), placed across the periodic boundary half the time.
   const std::size_t n = 2 * pairs;
-  std::vector<Vec<D>> x(n), v(n);
-  std::vector<Angular<D>> w(n);
-  std::vector<double> radius(n), mass(n);
-  std::vector<int> first(pairs), second(pairs);
+  PairSystem<D> sys;
+  sys.x.resize(n);
+  sys.v.resize(n);
+  sys.w.resize(n);
+  sys.radius.resize(n);
+  sys.mass.resize(n);
+  sys.first.resize(pairs);
+  sys.second.resize(pairs);
+  auto& [x, v, w, radius, mass, first, second] = sys;
   for (std::size_t s = 0; s < pairs; ++s) {
     const int i = static_cast<int>(2 * s), j = i + 1;
     first[s] = i;
@@ -76,22 +112,8 @@ void batch_equals_scalar_law(double mu, std::size_t pairs) {
     w[j] = random_spin<D>(rng, spin);
   }
   const double dt = 5e-9;
-  PairForceInputs<D> in;
-  in.position = x.data();
-  in.velocity = v.data();
-  in.angular_velocity = w.data();
-  in.radius = radius.data();
-  in.mass = mass.data();
-  in.first = first.data();
-  in.second = second.data();
-  in.box = box;
-  in.law = ContactLawParams::make(effective_moduli(Material::glass(), Material::glass()), 0.3, mu);
-  in.history_dt = dt;
-  in.overlap_limit = 0.1;
-
-  ContactArrays<D> c;
-  c.assign_zero(pairs);
-  c.set_pair_constants(first.data(), second.data(), radius.data(), mass.data());
+  const PairForceInputs<D> in = sys.inputs(box, mu, 0.3, dt);
+  ContactArrays<D> c = sys.zero_contacts();
   // Loaded springs on two thirds of the pairs (a third of them beyond the Coulomb cap).
   std::vector<TangentialHistory<D>> before(pairs);
   for (std::size_t s = 0; s < pairs; ++s) {
@@ -163,29 +185,20 @@ TEST(PairForceBatch, PartialBlocksAndPadding) {
 
 TEST(PairForceBatch, ReportsARunawayOverlap) {
   const double r = 50e-6;
-  std::vector<Vec<3>> x = {Vec<3>{{1e-4, 1e-4, 1e-4}}, Vec<3>{{1e-4 + 1.85 * r, 1e-4, 1e-4}}};  // overlap 0.15 R
-  std::vector<Vec<3>> v(2);
-  std::vector<Angular<3>> w(2);
-  std::vector<double> radius = {r, r}, mass = {sphere_mass(r, 2500.0), sphere_mass(r, 2500.0)};
-  std::vector<int> first = {0}, second = {1};
-  PairForceInputs<3> in;
-  in.position = x.data();
-  in.velocity = v.data();
-  in.angular_velocity = w.data();
-  in.radius = radius.data();
-  in.mass = mass.data();
-  in.first = first.data();
-  in.second = second.data();
-  in.box = PeriodicBox<3>(Vec<3>{{1e-3, 1e-3, 1e-3}});
-  in.law = ContactLawParams::make(effective_moduli(Material::glass(), Material::glass()), 0.0, 0.3);
-  in.overlap_limit = 0.1;
-  ContactArrays<3> c;
-  c.assign_zero(1);
-  c.set_pair_constants(first.data(), second.data(), radius.data(), mass.data());
+  PairSystem<3> sys;
+  sys.x = {Vec<3>{{1e-4, 1e-4, 1e-4}}, Vec<3>{{1e-4 + 1.85 * r, 1e-4, 1e-4}}};  // overlap 0.15 R
+  sys.v.resize(2);
+  sys.w.resize(2);
+  sys.radius = {r, r};
+  sys.mass = {sphere_mass(r, 2500.0), sphere_mass(r, 2500.0)};
+  sys.first = {0};
+  sys.second = {1};
+  PairForceInputs<3> in = sys.inputs(PeriodicBox<3>(Vec<3>{{1e-3, 1e-3, 1e-3}}), 0.3, 0.0, 0.0);
+  ContactArrays<3> c = sys.zero_contacts();
   EXPECT_TRUE(evaluate_pair_forces<3>(in, c));
   in.overlap_limit = 0.2;
   EXPECT_FALSE(evaluate_pair_forces<3>(in, c));
-  x[1][0] = NAN;
+  sys.x[1][0] = NAN;
   EXPECT_TRUE(evaluate_pair_forces<3>(in, c));
 }
 
