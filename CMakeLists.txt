@@ -72,6 +72,7 @@ add_library(granjam_core
   src/granjam/protocol/jamming_extrapolation.cpp
   src/granjam/protocol/static_criteria.cpp
   src/granjam/protocol/pack_protocol.cpp
+  src/granjam/protocol/pack_run.cpp
   src/granjam/theory/maxwell_counting.cpp
   src/granjam/theory/force_distributions.cpp
   src/granjam/analysis/histogram.cpp

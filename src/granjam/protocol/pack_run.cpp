@@ -1,0 +1,280 @@
+#include "granjam/protocol/pack_run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "granjam/analysis/contact_network.hpp"
+#include "granjam/material/validate.hpp"
+#include "granjam/protocol/frictionless_gas.hpp"
+#include "granjam/util/errors.hpp"
+
+namespace granjam {
+
+double default_phi_init(int dim) { return dim == 3 ? 0.55 : 0.75; }
+double max_phi_init(int dim) { return dim == 3 ? 0.74 : 0.9; }
+
+double PackOptions::initial_fraction() const { return phi_init.value_or(default_phi_init(dim)); }
+
+PackProtocolSettings validated_pack_settings(const PackOptions& o) {
+  if (o.dim != 2 && o.dim != 3) throw InputError("--dim", fmt::format("must be 2 or 3 (got {})", o.dim));
+  if (o.n < 2) throw InputError("--n", fmt::format("must be at least 2 (got {})", o.n));
+  require_friction("--mu", o.mu);
+  validate(o.sizes);
+  const double phi = o.initial_fraction();
+  if (!(phi > 0.0 && phi < max_phi_init(o.dim)))
+    throw InputError("--phi-init", fmt::format("must lie in (0, {}) in {}D (got {})", max_phi_init(o.dim), o.dim, phi));
+  if (o.pressure && o.jamming) throw InputError("--jamming", "give either --pressure or --jamming, not both");
+  if (!o.pressure && !o.jamming) throw InputError("--pressure", "give a target --pressure (Pa; N/m in 2D) or --jamming");
+  if (!o.ladder.empty() && !o.jamming) throw InputError("--ladder", "needs --jamming");
+  if (o.jamming && o.ladder.size() == 1)
+    throw InputError("--ladder", "needs at least two pressures to extrapolate the jamming point");
+
+  const Material& m = o.material;
+  PackProtocolSettings s;
+  s.engine.material = m;
+  s.engine.friction = o.mu;
+  s.engine.restitution = o.restitution;
+  s.engine.damping_coefficient = o.damping_coefficient;
+  s.engine.skin = o.skin;
+  if (o.pressure) {
+    require_positive("--pressure", *o.pressure);
+    s.pressures = {*o.pressure};
+  } else {
+    const double scale = effective_moduli(m, m).youngs * (o.dim == 2 ? 2.0 * o.sizes.radius : 1.0);
+    if (o.ladder.empty())
+      for (double p : kDefaultJammingLadder) s.pressures.push_back(p * scale);
+    else
+      s.pressures = o.ladder;
+    s.compression_only = true;
+  }
+  s.inertial_number = o.inertial_number;
+  s.controller_gain = o.gain;
+  s.controller_floor = o.floor;
+  s.background_damping = o.background_damping;
+  s.criteria = o.criteria;
+  s.criteria.rattler_min_contacts = o.rattler_min_contacts.value_or(analysis::default_rattler_min_contacts(o.dim, o.mu));
+  s.control_interval = o.control_interval;
+  s.check_interval = o.check_interval;
+  s.max_steps = o.max_steps;
+  s.validate();
+
+  // The box must stay wider than two neighbour cutoffs (2.2 R_max each) up to the densest state.
+  const double r_max = o.sizes.radius * std::max(o.sizes.size_ratio, 1.0 + o.sizes.polydispersity);
+  const double grain = o.dim == 3 ? grain_volume<3>(r_max) : grain_volume<2>(r_max);
+  const double densest_length = std::pow(static_cast<double>(o.n) * grain / max_phi_init(o.dim), 1.0 / o.dim);
+  if (!(densest_length > 4.4 * r_max * 1.05))
+    throw InputError("--n", fmt::format("{} grains are too few for a periodic box (need about {} or more)", o.n,
+                                        o.dim == 3 ? 100 : 20));
+  return s;
+}
+
+io::PackingMetadata pack_metadata(const PackOptions& o, const PackProtocolSettings& s) {
+  const Material& m = o.material;
+  io::PackingMetadata md;
+  md.numbers = {{"mu", o.mu},
+                {"shear_modulus", m.shear_modulus()},
+                {"youngs_modulus", m.youngs_modulus},
+                {"poisson_ratio", m.poisson_ratio},
+                {"density", m.density},
+                {"restitution", o.restitution},
+                {"phi_init", o.initial_fraction()},
+                {"radius", o.sizes.radius},
+                {"size_ratio", o.sizes.size_ratio},
+                {"polydispersity", o.sizes.polydispersity},
+                {"inertial_number_bound", s.inertial_number},
+                {"controller_gain", s.controller_gain},
+                {"controller_floor", s.controller_floor},
+                {"force_tolerance", s.criteria.force_tolerance},
+                {"torque_tolerance", s.criteria.torque_tolerance},
+                {"kinetic_tolerance", s.criteria.kinetic_tolerance},
+                {"pressure_tolerance", s.criteria.pressure_tolerance},
+                {"force_bearing_threshold", s.criteria.force_bearing_threshold}};
+  md.integers = {{"seed", static_cast<std::int64_t>(o.seed)},
+                 {"n", o.n},
+                 {"rattler_min_contacts", s.criteria.rattler_min_contacts},
+                 {"control_interval", static_cast<std::int64_t>(s.control_interval)},
+                 {"check_interval", static_cast<std::int64_t>(s.check_interval)}};
+  md.strings = {{"granjam_version", GRANJAM_VERSION},
+                {"source", "granjam pack"},
+                {"protocol", o.jamming ? "jamming" : "pressure"},
+                {"pressure_controller", "contact Love-Weber pressure (kinetic part excluded)"}};
+  return md;
+}
+
+void add_rung_metadata(io::PackingMetadata& md, const RungResult& r, bool reached) {
+  const StaticState& s = r.state;
+  md.numbers["target_pressure"] = r.target_pressure;
+  md.numbers["pressure"] = s.pressure;
+  md.numbers["phi"] = s.phi;
+  md.numbers["z"] = s.z;
+  md.numbers["z_all"] = s.z_all;
+  md.numbers["rattler_fraction"] = s.rattler_fraction;
+  md.numbers["force_residual"] = s.force_residual;
+  md.numbers["torque_residual"] = s.torque_residual;
+  md.numbers["kinetic_ratio"] = s.kinetic_ratio;
+  md.numbers["pressure_error"] = s.pressure_error;
+  md.numbers["inertial_number_max"] = r.max_inertial_number;
+  md.numbers["background_damping"] = r.background_damping;
+  md.numbers["simulated_time"] = r.simulated_time;
+  md.integers["steps"] = static_cast<std::int64_t>(r.steps);
+  md.integers["static_reached"] = reached ? 1 : 0;
+}
+
+template <int D>
+io::Packing<D> packing_of(const Engine<D>& e, io::PackingMetadata md) {
+  md.numbers["time_step"] = e.time_step();
+  return io::Packing<D>{e.box(), e.particles(), io::contacts_from_engine(e), std::move(md)};
+}
+
+template <int D>
+io::Packing<D> in_file_order(io::Packing<D> p) {
+  const std::vector<std::size_t> order = p.particles.id_order();
+  p.particles.permute(std::vector<std::uint32_t>(order.begin(), order.end()));
+  std::fill(p.particles.force.begin(), p.particles.force.end(), Vec<D>{});
+  std::fill(p.particles.torque.begin(), p.particles.torque.end(), Angular<D>{});
+  p.box = PeriodicBox<D>(p.box.lengths());  // a file keeps no strain rate
+  return p;
+}
+
+PackProgressMeter::PackProgressMeter(double interval_seconds)
+    : interval_(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(interval_seconds))),
+      start_(Clock::now()),
+      last_(start_) {}
+
+double PackProgressMeter::elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+
+template <int D>
+std::optional<PackProgressLine> PackProgressMeter::poll(const PackProtocol<D>& p, std::size_t rungs) {
+  const auto now = Clock::now();
+  if (now - last_ < interval_) return std::nullopt;
+  const double interval = std::chrono::duration<double>(now - last_).count();
+  last_ = now;
+  PackProgressLine line;
+  line.at = p.progress();
+  line.rungs = rungs;
+  const PackProgress& g = line.at;
+  line.steps_per_second = interval > 0.0 ? static_cast<double>(g.steps - last_steps_) / interval : 0.0;
+  if (g.stage == PackStage::compression && g.pressure > 0.0 && last_pressure_ > 0.0 && g.steps > last_steps_ &&
+      line.steps_per_second > 0.0) {
+    // ln p grows about linearly in steps while the packing loads: extrapolate to the target.
+    const double rate = (std::log(g.pressure) - std::log(last_pressure_)) / static_cast<double>(g.steps - last_steps_);
+    if (rate > 0.0) line.eta_seconds = (std::log(g.target_pressure) - std::log(g.pressure)) / rate / line.steps_per_second;
+  }
+  last_steps_ = g.steps;
+  last_pressure_ = g.pressure;
+  line.elapsed = elapsed();
+  return line;
+}
+
+template <int D>
+std::unique_ptr<PackProtocol<D>> start_pack(const PackOptions& o, const PackProtocolSettings& s,
+                                            const std::function<void(const std::string&)>& say) {
+  if (say) say(fmt::format("{} grains, frictionless gas at phi {:.4g}", o.n, o.initial_fraction()));
+  const auto radii = grain_radii(static_cast<std::size_t>(o.n), o.sizes, o.seed);
+  GasReport gas_report;
+  const GasState<D> gas = frictionless_gas<D>(radii, o.material, o.initial_fraction(), o.seed, gas_report);
+  if (!gas_report.overlaps_removed && say)
+    say(fmt::format("warning: the gas keeps overlaps of {:.3g} R_min: phi_init is above frictionless jamming",
+                    gas_report.max_overlap));
+  return std::make_unique<PackProtocol<D>>(s, gas, gas_report.max_overlap);
+}
+
+template <int D>
+PackResult<D> run_pack(PackProtocol<D>& protocol, const PackOptions& o, const PackProtocolSettings& s,
+                       const PackHooks<D>& hooks) {
+  io::PackingMetadata md = pack_metadata(o, s);
+  md.numbers["gas_max_overlap"] = protocol.gas_max_overlap();
+  std::optional<io::Packing<D>> lowest;  // --jamming: rung 0, when it is reached in this run
+  PackResult<D> out;
+  while (!protocol.finished()) {
+    if (protocol.step_cap_reached()) {
+      io::PackingMetadata failed = md;
+      RungResult partial;
+      partial.target_pressure = s.pressures[protocol.results().size()];
+      partial.state = measure_static_state(protocol.engine(), s.criteria, partial.target_pressure);
+      partial.steps = protocol.steps();
+      add_rung_metadata(failed, partial, false);
+      out.packing = packing_of(protocol.engine(), failed);
+      out.converged = false;
+      out.failure = fmt::format(
+          "no static packing at {:.4g} {} within --max-steps {} (force residual {:.2g}, KE ratio {:.2g}, pressure "
+          "error {:.2g})",
+          partial.target_pressure, o.pressure_unit(), s.max_steps, partial.state.force_residual,
+          partial.state.kinetic_ratio, partial.state.pressure_error);
+      out.ladder = protocol.results();
+      out.steps = protocol.steps();
+      return out;
+    }
+    if (protocol.advance()) {
+      const RungResult& r = protocol.last_result();
+      if (hooks.say)
+        hooks.say(fmt::format("static at {:.4g} {}: phi {:.5f}, z {:.4f}, z_all {:.4f}, rattlers {:.3f}, step {}",
+                              r.state.pressure, o.pressure_unit(), r.state.phi, r.state.z, r.state.z_all,
+                              r.state.rattler_fraction, r.steps));
+      if (o.jamming) {
+        io::PackingMetadata rung_md = md;
+        add_rung_metadata(rung_md, r, true);
+        io::Packing<D> rung = packing_of(protocol.engine(), std::move(rung_md));
+        const std::size_t k = protocol.results().size() - 1;
+        if (hooks.rung_reached) hooks.rung_reached(k, rung);
+        if (k == 0) lowest = in_file_order(std::move(rung));
+      }
+    }
+    if (hooks.after_interval) hooks.after_interval(protocol);
+  }
+
+  const std::vector<RungResult>& results = protocol.results();
+  out.ladder = results;
+  out.steps = protocol.steps();
+  if (!o.jamming) {
+    add_rung_metadata(md, results.back(), true);
+    out.packing = packing_of(protocol.engine(), std::move(md));
+    return out;
+  }
+  std::vector<double> p, z, phi, z_all, rattlers;
+  for (const RungResult& r : results) {
+    p.push_back(r.state.pressure);
+    z.push_back(r.state.z);
+    phi.push_back(r.state.phi);
+    z_all.push_back(r.state.z_all);
+    rattlers.push_back(r.state.rattler_fraction);
+  }
+  const JammingPoint jp = extrapolate_jamming_point(p, z, phi);
+  if (!lowest) {
+    if (!hooks.load_lowest_rung) throw std::logic_error("run_pack: rung 0 was reached before a resume, and no loader");
+    lowest = hooks.load_lowest_rung();
+  }
+  io::PackingMetadata& lm = lowest->metadata;
+  lm.numbers["z_c"] = jp.z.intercept;
+  lm.numbers["z_c_error"] = jp.z.intercept_error;
+  lm.numbers["phi_c"] = jp.phi.intercept;
+  lm.numbers["phi_c_error"] = jp.phi.intercept_error;
+  lm.series["ladder_pressure"] = p;
+  lm.series["ladder_z"] = z;
+  lm.series["ladder_phi"] = phi;
+  lm.series["ladder_z_all"] = z_all;
+  lm.series["ladder_rattler_fraction"] = rattlers;
+  out.packing = std::move(*lowest);
+  out.jamming_point = jp;
+  return out;
+}
+
+template io::Packing<2> packing_of<2>(const Engine<2>&, io::PackingMetadata);
+template io::Packing<3> packing_of<3>(const Engine<3>&, io::PackingMetadata);
+template io::Packing<2> in_file_order<2>(io::Packing<2>);
+template io::Packing<3> in_file_order<3>(io::Packing<3>);
+template std::optional<PackProgressLine> PackProgressMeter::poll<2>(const PackProtocol<2>&, std::size_t);
+template std::optional<PackProgressLine> PackProgressMeter::poll<3>(const PackProtocol<3>&, std::size_t);
+template std::unique_ptr<PackProtocol<2>> start_pack<2>(const PackOptions&, const PackProtocolSettings&,
+                                                        const std::function<void(const std::string&)>&);
+template std::unique_ptr<PackProtocol<3>> start_pack<3>(const PackOptions&, const PackProtocolSettings&,
+                                                        const std::function<void(const std::string&)>&);
+template PackResult<2> run_pack<2>(PackProtocol<2>&, const PackOptions&, const PackProtocolSettings&,
+                                   const PackHooks<2>&);
+template PackResult<3> run_pack<3>(PackProtocol<3>&, const PackOptions&, const PackProtocolSettings&,
+                                   const PackHooks<3>&);
+
+}  // namespace granjam

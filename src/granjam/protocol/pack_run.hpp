@@ -1,0 +1,152 @@
+// One run of granjam pack from validated options to the packing it writes, shared by the CLI
+// (apps/granjam/cmd_pack.cpp) and the Python module (granjam.pack): the options and their
+// validation, the gas, the protocol loop with its hooks (progress, checkpoints, the rungs of the
+// jamming ladder), the extrapolated jamming point, and the packing's metadata (docs/protocol.md,
+// docs/file-format.md). Files, checkpoints and printing stay with the callers.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granjam/io/packing_file.hpp"
+#include "granjam/material/material.hpp"
+#include "granjam/protocol/jamming_extrapolation.hpp"
+#include "granjam/protocol/pack_protocol.hpp"
+#include "granjam/setup/grain_sizes.hpp"
+
+namespace granjam {
+
+/// The options of granjam pack that shape the packing (not the files, not the output format).
+struct PackOptions {
+  Material material;  ///< validated where it was read (the CLI's --youngs-modulus, --poisson, ...)
+  int dim = 3;
+  long long n = 10000;
+  GrainSizes sizes;
+  double mu = 0.3;
+  double restitution = 0.5;
+  std::optional<double> damping_coefficient;
+  std::optional<double> skin;
+  std::optional<double> phi_init;  ///< default: default_phi_init(dim)
+  std::uint64_t seed = 1;
+  std::optional<double> pressure;
+  bool jamming = false;
+  std::vector<double> ladder;      ///< empty: the default ladder (kDefaultJammingLadder E*)
+  double inertial_number = 1e-4;
+  double gain = 1.0;
+  double floor = 0.1;
+  std::optional<double> background_damping;
+  StaticCriteria criteria;
+  std::optional<int> rattler_min_contacts;
+  std::uint64_t control_interval = 50;
+  std::uint64_t check_interval = 1000;
+  std::uint64_t max_steps = 200000000;
+
+  double initial_fraction() const;
+  /// "Pa" in 3D, "N/m" in 2D.
+  const char* pressure_unit() const { return dim == 3 ? "Pa" : "N/m"; }
+};
+
+/// Default ladder of --jamming in units of E* (3D) or E* d (2D): p_t / E* = 3e-7 ... 1e-5.
+inline const std::vector<double> kDefaultJammingLadder = {3e-7, 1e-6, 3e-6, 1e-5};
+
+double default_phi_init(int dim);
+double max_phi_init(int dim);
+
+/// Every check of the options that can fail before work starts (files aside); throws InputError
+/// naming the option as the CLI spells it ("--phi-init"). Returns the protocol settings.
+PackProtocolSettings validated_pack_settings(const PackOptions& o);
+
+/// Root attributes common to every packing granjam pack writes.
+io::PackingMetadata pack_metadata(const PackOptions& o, const PackProtocolSettings& s);
+/// Attributes of one static packing of the ladder (reached = 0: the state at the step cap).
+void add_rung_metadata(io::PackingMetadata& md, const RungResult& r, bool reached);
+
+/// The engine's state as a packing (grains in the engine's order; writing sorts them by id).
+template <int D>
+io::Packing<D> packing_of(const Engine<D>& e, io::PackingMetadata md);
+/// The packing as its file holds it and read_packing returns it: grains sorted by id, forces
+/// and torques zero (nothing else changes: the file stores every number exactly).
+template <int D>
+io::Packing<D> in_file_order(io::Packing<D> p);
+
+/// The numbers of one progress line of granjam pack, with an estimate of the time left.
+struct PackProgressLine {
+  PackProgress at;
+  std::size_t rungs = 0;
+  double steps_per_second = 0.0;
+  double elapsed = 0.0;                ///< wall seconds since the meter started
+  std::optional<double> eta_seconds;   ///< compression: ln p extrapolated to the target
+};
+
+/// Produces a progress line at most every `interval` seconds of wall time.
+class PackProgressMeter {
+ public:
+  using Clock = std::chrono::steady_clock;
+  explicit PackProgressMeter(double interval_seconds = 2.0);
+  /// A line when the interval has passed since the last one (or since the start), else nothing.
+  template <int D>
+  std::optional<PackProgressLine> poll(const PackProtocol<D>& p, std::size_t rungs);
+  double elapsed() const;
+
+ private:
+  Clock::duration interval_;
+  Clock::time_point start_, last_;
+  std::uint64_t last_steps_ = 0;
+  double last_pressure_ = 0.0;
+};
+
+/// What a caller does between control intervals. Every hook may be empty; an exception from a
+/// hook ends the run (the protocol is left as it was after the interval).
+template <int D>
+struct PackHooks {
+  std::function<void(const std::string&)> say;              ///< one event: the gas, a static rung
+  std::function<void(const PackProtocol<D>&)> after_interval;  ///< progress, checkpoints
+  /// --jamming: the static packing of rung k (with its rung metadata), as it is reached.
+  std::function<void(std::size_t, const io::Packing<D>&)> rung_reached;
+  /// --jamming after a resume past rung 0: the packing of rung 0 as rung_reached saw it.
+  std::function<io::Packing<D>()> load_lowest_rung;
+};
+
+template <int D>
+struct PackResult {
+  /// The packing to write: the static packing (--pressure), the lowest rung with the jamming
+  /// point (--jamming), or, when !converged, the last state with static_reached = 0.
+  io::Packing<D> packing;
+  bool converged = true;
+  std::string failure;  ///< when !converged: what was reached and the option to change
+  std::vector<RungResult> ladder;
+  std::optional<JammingPoint> jamming_point;
+  std::uint64_t steps = 0;
+};
+
+/// The frictionless gas of the options and a protocol that starts from it.
+template <int D>
+std::unique_ptr<PackProtocol<D>> start_pack(const PackOptions& o, const PackProtocolSettings& s,
+                                            const std::function<void(const std::string&)>& say = {});
+
+/// Advances the protocol to its end (or the step cap) and assembles the packing.
+template <int D>
+PackResult<D> run_pack(PackProtocol<D>& protocol, const PackOptions& o, const PackProtocolSettings& s,
+                       const PackHooks<D>& hooks = {});
+
+extern template io::Packing<2> packing_of<2>(const Engine<2>&, io::PackingMetadata);
+extern template io::Packing<3> packing_of<3>(const Engine<3>&, io::PackingMetadata);
+extern template io::Packing<2> in_file_order<2>(io::Packing<2>);
+extern template io::Packing<3> in_file_order<3>(io::Packing<3>);
+extern template std::optional<PackProgressLine> PackProgressMeter::poll<2>(const PackProtocol<2>&, std::size_t);
+extern template std::optional<PackProgressLine> PackProgressMeter::poll<3>(const PackProtocol<3>&, std::size_t);
+extern template std::unique_ptr<PackProtocol<2>> start_pack<2>(const PackOptions&, const PackProtocolSettings&,
+                                                               const std::function<void(const std::string&)>&);
+extern template std::unique_ptr<PackProtocol<3>> start_pack<3>(const PackOptions&, const PackProtocolSettings&,
+                                                               const std::function<void(const std::string&)>&);
+extern template PackResult<2> run_pack<2>(PackProtocol<2>&, const PackOptions&, const PackProtocolSettings&,
+                                          const PackHooks<2>&);
+extern template PackResult<3> run_pack<3>(PackProtocol<3>&, const PackOptions&, const PackProtocolSettings&,
+                                          const PackHooks<3>&);
+
+}  // namespace granjam
