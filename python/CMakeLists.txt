@@ -19,7 +19,13 @@ if(NOT pybind11_FOUND)
 endif()
 message(STATUS "granjam Python module: pybind11 ${pybind11_VERSION}, Python ${Python_VERSION} (${Python_EXECUTABLE})")
 
-pybind11_add_module(granjam_python granjam_module.cpp)
+pybind11_add_module(granjam_python granjam_module.cpp pack_binding.cpp packing_arrays.cpp analysis_binding.cpp)
 set_target_properties(granjam_python PROPERTIES OUTPUT_NAME granjam
                                                 LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(granjam_python PRIVATE granjam_core granjam_warnings)
+
+# cmake --install puts the module where Debian's python3 looks for packages under the prefix
+# (lib/python3/dist-packages); -DGRANJAM_PYTHON_INSTALL_DIR=... picks another (relative: under
+# the prefix).
+set(GRANJAM_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING "Where cmake --install puts the granjam module")
+install(TARGETS granjam_python LIBRARY DESTINATION ${GRANJAM_PYTHON_INSTALL_DIR})

@@ -2,7 +2,9 @@
 // network summary of `granjam info`, and the paper's theory as functions on arrays.
 //
 //   granjam.Packing.load(path) -> Packing; p.save(path); p.position, p.radius, ... (read-only
-//   numpy views of the packing's own arrays); p.info() -> dict
+//   numpy views of the packing's own arrays); p.info() -> dict; Packing.from_arrays(...)
+//   (packing_arrays.cpp)
+//   granjam.pack(...) -> Packing (pack_binding.cpp), granjam.analysis (analysis_binding.cpp)
 //   granjam.theory.z(mu), phi(z), ratio_density(u), sliding_fraction(mu), predict(mu)
 //
 // Errors: granjam::InputError becomes granjam.InputError, a subclass of ValueError whose message
@@ -21,6 +23,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "granjam_module.hpp"
+
 #include "granjam/analysis/contact_network.hpp"
 #include "granjam/analysis/network_statistics.hpp"
 #include "granjam/analysis/network_summary.hpp"
@@ -30,21 +34,37 @@
 #include "granjam/theory/maxwell_counting.hpp"
 #include "granjam/util/errors.hpp"
 
-namespace py = pybind11;
-
 namespace granjam::python {
+
+py::object optional_float(const std::optional<double>& v) {
+  if (!v) return py::none();
+  return py::float_(*v);
+}
+
+double friction_of(const io::PackingMetadata& metadata, const std::optional<double>& given) {
+  if (given) {
+    if (!(*given >= 0.0)) throw InputError("mu", fmt::format("must be >= 0 or inf (got {})", *given));
+    return *given;
+  }
+  const auto it = metadata.numbers.find("mu");
+  if (it == metadata.numbers.end())
+    throw InputError("mu", "the packing has no float64 attribute 'mu'; give it with mu=...");
+  if (!(it->second >= 0.0))
+    throw InputError("mu", fmt::format("the packing's attribute mu must be >= 0 or inf (got {})", it->second));
+  return it->second;
+}
+
+void NetworkOptions::check() const {
+  if (!(force_threshold >= 0.0) || !std::isfinite(force_threshold))
+    throw InputError("force_threshold", fmt::format("must be a finite number >= 0 (got {})", force_threshold));
+  if (rattler_min_contacts && *rattler_min_contacts < 1)
+    throw InputError("rattler_min_contacts", fmt::format("must be at least 1 (got {})", *rattler_min_contacts));
+}
+
 namespace {
 
-/// A packing of either dimension, as read from a file.
-struct PyPacking {
-  std::variant<io::Packing<2>, io::Packing<3>> p;
+PyObject* g_not_converged = nullptr;  // owned by the module (never freed: outlives every call)
 
-  int dim() const { return p.index() == 0 ? 2 : 3; }
-  template <class F>
-  decltype(auto) visit(F&& f) const {
-    return std::visit(std::forward<F>(f), p);
-  }
-};
 
 /// A read-only numpy view of `count` rows of `cols` doubles (cols = 0: a 1-D array) starting at
 /// `data`, kept alive by `owner` (the Python Packing object).
@@ -73,46 +93,24 @@ py::array scalar_view(const std::vector<T>& v, py::handle owner) {
   return view<T>(v.data(), v.size(), 0, owner);
 }
 
-py::object optional_float(const std::optional<double>& v) {
-  if (!v) return py::none();
-  return py::float_(*v);
-}
-
 /// The info() options, validated as `granjam info` validates its flags.
 struct InfoOptions {
-  std::optional<double> mu;
-  double force_threshold = analysis::kDefaultForceBearingThreshold;
-  std::optional<int> rattler_min_contacts;
+  NetworkOptions network;
   double sliding_tolerance = analysis::kDefaultSlidingTolerances.front();
 };
 
-double friction_of(const io::PackingMetadata& metadata, const std::optional<double>& given) {
-  if (given) {
-    if (!(*given >= 0.0)) throw InputError("mu", fmt::format("must be >= 0 or inf (got {})", *given));
-    return *given;
-  }
-  const auto it = metadata.numbers.find("mu");
-  if (it == metadata.numbers.end())
-    throw InputError("mu", "the packing has no float64 attribute 'mu'; give it with info(mu=...)");
-  if (!(it->second >= 0.0))
-    throw InputError("mu", fmt::format("the packing's attribute mu must be >= 0 or inf (got {})", it->second));
-  return it->second;
-}
-
 template <int D>
-py::dict info(const io::Packing<D>& packing, const InfoOptions& o) {
+py::dict info(const io::Packing<D>& packing, const InfoOptions& io) {
   using namespace analysis;
-  if (!(o.force_threshold >= 0.0) || !std::isfinite(o.force_threshold))
-    throw InputError("force_threshold", fmt::format("must be a finite number >= 0 (got {})", o.force_threshold));
-  if (o.rattler_min_contacts && *o.rattler_min_contacts < 1)
-    throw InputError("rattler_min_contacts", fmt::format("must be at least 1 (got {})", *o.rattler_min_contacts));
-  if (!(o.sliding_tolerance >= 0.0 && o.sliding_tolerance < 1.0))
-    throw InputError("sliding_tolerance", fmt::format("must lie in [0, 1) (got {})", o.sliding_tolerance));
+  const NetworkOptions& o = io.network;
+  o.check();
+  if (!(io.sliding_tolerance >= 0.0 && io.sliding_tolerance < 1.0))
+    throw InputError("sliding_tolerance", fmt::format("must lie in [0, 1) (got {})", io.sliding_tolerance));
   const double mu = friction_of(packing.metadata, o.mu);
 
   // The summary granjam info reports (analysis/network_summary.hpp).
   const ContactNetwork<D> net = network_from_packing(packing);
-  const NetworkSummary<D> sum = summarize_network(net, mu, o.force_threshold, o.rattler_min_contacts, o.sliding_tolerance);
+  const NetworkSummary<D> sum = summarize_network(net, mu, o.force_threshold, o.rattler_min_contacts, io.sliding_tolerance);
   const RattlerAnalysis& r = sum.rattlers;
 
   py::dict d;
@@ -128,7 +126,7 @@ py::dict info(const io::Packing<D>& packing, const InfoOptions& o) {
   d["rattlers"] = r.rattler_count;
   d["rattler_fraction"] = r.rattler_fraction;
   d["z_all"] = sum.z_all;
-  d["sliding_tolerance"] = o.sliding_tolerance;
+  d["sliding_tolerance"] = io.sliding_tolerance;
   d["sliding_fraction"] = optional_float(sum.sliding_fraction);
   d["n_m"] = optional_float(sum.n_m);
   d["isostatic_bound"] = optional_float(sum.isostatic_bound);
@@ -252,6 +250,9 @@ void define_theory(py::module_& t) {
 }
 
 }  // namespace
+
+py::handle not_converged_error() { return g_not_converged; }
+
 }  // namespace granjam::python
 
 PYBIND11_MODULE(granjam, m) {
@@ -270,9 +271,14 @@ PYBIND11_MODULE(granjam, m) {
       PyErr_SetObject(input_error.ptr(), exc.ptr());
     }
   });
+  g_not_converged = PyErr_NewExceptionWithDoc("granjam.NotConvergedError",
+                                "pack() reached max_steps before a static packing; the attribute packing holds the "
+                                "last state (static_reached = 0).",
+                                PyExc_RuntimeError, nullptr);
+  if (!g_not_converged) throw py::error_already_set();
+  m.attr("NotConvergedError") = py::handle(g_not_converged);
 
-  py::class_<PyPacking, std::shared_ptr<PyPacking>> packing(m, "Packing",
-                                                            "One packing file (docs/file-format.md), read-only arrays.");
+  PackingClass packing(m, "Packing", "One packing (docs/file-format.md): read-only numpy arrays, info().");
   packing.def_static(
       "load",
       [](const std::string& path) {
@@ -356,14 +362,17 @@ PYBIND11_MODULE(granjam, m) {
         });
       },
       "The /protocol series (e.g. the jamming ladder) as a dict of new arrays.");
-  packing.def_property_readonly("stored_checksum", [](const PyPacking& s) {
-    return s.visit([](const auto& p) { return p.stored_checksum; });
-  });
+  packing.def_property_readonly(
+      "stored_checksum", [](const PyPacking& s) { return s.visit([](const auto& p) { return p.stored_checksum; }); },
+      "The checksum the file held (None for a packing not read from a file).");
+  packing.def(
+      "checksum", [](const PyPacking& s) { return s.visit([](const auto& p) { return io::packing_checksum(p); }); },
+      "The content checksum its file would hold ('sha256:...'; docs/file-format.md).");
   packing.def(
       "info",
       [](const PyPacking& s, std::optional<double> mu, double force_threshold, std::optional<int> rattler_min_contacts,
          double sliding_tolerance) {
-        InfoOptions o{mu, force_threshold, rattler_min_contacts, sliding_tolerance};
+        InfoOptions o{{mu, force_threshold, rattler_min_contacts}, sliding_tolerance};
         return s.visit([&](const auto& p) { return info(p, o); });
       },
       py::kw_only(), py::arg("mu") = py::none(), py::arg("force_threshold") = analysis::kDefaultForceBearingThreshold,
@@ -377,6 +386,10 @@ PYBIND11_MODULE(granjam, m) {
     });
   });
 
+  define_from_arrays(packing);
+  define_pack(m);
+  py::module_ a = m.def_submodule("analysis");
+  define_analysis(a);
   py::module_ t = m.def_submodule("theory");
   define_theory(t);
 }
