@@ -272,7 +272,8 @@ void define_analysis(py::module_& a) {
   a.def(
       "z",
       [](py::object packing, std::optional<double> mu, double force_threshold, std::optional<int> rattler_min_contacts) {
-        return rattlers(packing, {mu, force_threshold, rattler_min_contacts})["z"];
+        const py::dict d = rattlers(packing, {mu, force_threshold, rattler_min_contacts});
+        return py::object(d["z"]);
       },
       py::arg("packing"), py::kw_only(), py::arg("mu") = py::none(), py::arg("force_threshold") = 1e-6,
       py::arg("rattler_min_contacts") = py::none(), "The backbone coordination number z (rattlers removed).");
@@ -319,7 +320,8 @@ void define_analysis(py::module_& a) {
       "force_ratio_histogram",
       [](py::object packings, std::optional<double> mu, int ratio_bins) {
         StatisticsOptions o{{mu, 1e-6, std::nullopt}, py::cast(analysis::kDefaultSlidingTolerances), 0, 1, 6, ratio_bins};
-        return force_statistics(packings, o)["ratio"];
+        const py::dict d = force_statistics(packings, o);
+        return py::object(d["ratio"]);
       },
       py::arg("packings"), py::kw_only(), py::arg("mu") = py::none(), py::arg("ratio_bins") = 10,
       "P_mu(u), u = |F_t|/F_n over kappa-normalised forces: force_statistics(...)['ratio'] (lo, hi, centre, count, "
@@ -328,7 +330,8 @@ void define_analysis(py::module_& a) {
       "joint_histogram",
       [](py::object packings, std::optional<double> mu) {
         StatisticsOptions o{{mu, 1e-6, std::nullopt}, py::cast(analysis::kDefaultSlidingTolerances), 0, 1, 6, 10};
-        return force_statistics(packings, o)["joint"];
+        const py::dict d = force_statistics(packings, o);
+        return py::object(d["joint"]);
       },
       py::arg("packings"), py::kw_only(), py::arg("mu") = py::none(),
       "P(f_t, f_n): force_statistics(...)['joint'] (f_t rows, f_n columns).");
