@@ -1,11 +1,13 @@
 """Shared helpers of the figure scripts (scripts/figures, docs/figures.md).
 
 Reads what `granjam analyze PACK.h5... --out DIR` wrote (DIR/summary.json and the per-mu CSV tables
-DIR/mu_<mu>/*.csv), asks `granjam theory` for the paper's theory curves, sets the common style and
+DIR/mu_<mu>/*.csv), takes the paper's theory curves from the Python module granjam when it can be
+imported (granjam.theory on arrays; docs/python.md) or else from `granjam theory`, sets the common style and
 saves every figure as PNG and PDF atomically (a temporary name in the same directory, then
 os.replace, so a reader never sees half a file).
 
-Runs under /usr/bin/python3 with Debian's numpy, matplotlib (Agg backend) and nothing else.
+Runs under /usr/bin/python3 with Debian's numpy, matplotlib (Agg backend) and nothing else; the
+module is optional (GRANJAM_FIGURES_CLI=1 uses `granjam theory` even where it is built).
 """
 
 import json
@@ -13,6 +15,7 @@ import math
 import os
 import shutil
 import subprocess
+import sys
 
 import matplotlib
 
@@ -243,12 +246,39 @@ def default_granjam():
     return shutil.which("granjam") or local
 
 
+def import_module(granjam):
+    """The Python module granjam (docs/python.md) when it can be imported: from PYTHONPATH or
+    installed, else from BUILD/python beside the --granjam executable of a build tree; None when
+    it is not built or GRANJAM_FIGURES_CLI=1 asks for the CLI."""
+    if os.environ.get("GRANJAM_FIGURES_CLI") == "1":
+        return None
+    try:
+        import granjam as module
+        return module
+    except ImportError:
+        pass
+    beside = os.path.join(os.path.dirname(os.path.abspath(granjam)), "python")
+    if not os.path.isdir(beside):
+        return None
+    sys.path.insert(0, beside)
+    try:
+        import granjam as module
+        return module
+    except ImportError:
+        return None
+    finally:
+        sys.path.remove(beside)
+
+
 class Theory:
-    """The paper's theory curves from `granjam theory ... --json` (never recomputed here)."""
+    """The paper's theory curves from granjam's own routines, never recomputed here: from the
+    Python module's granjam.theory on arrays when it is importable (import_module), else from
+    `granjam theory ... --json` (the same functions behind the CLI)."""
 
     def __init__(self, granjam):
         self.granjam = granjam
         self.cache = {}
+        self.module = import_module(granjam)
 
     def _run(self, args, table=True):
         key = tuple(args)
@@ -276,19 +306,28 @@ class Theory:
         return out, data
 
     def mu_table(self, dim, kappa, mu_min, mu_max, points=241):
-        """z_c(mu) and what follows from it (columns mu, z, lambda, sliding_fraction, ...)."""
+        """z_c(mu) on log-spaced mu (columns mu and z; from the CLI also lambda, sliding_fraction, ...)."""
+        if self.module is not None:
+            mu = np.geomspace(mu_min, mu_max, points)
+            return {"mu": mu, "z": self.module.theory.z(mu, dim=dim, kappa=float(kappa))}
         return self._run(["--dim", str(dim), "--kappa", repr(float(kappa)), "--table", "mu",
                           "--mu-min", repr(float(mu_min)), "--mu-max", repr(float(mu_max)),
                           "--points", str(points)])[1]
 
     def ratio_table(self, dim, kappa, u_min, u_max, points=241):
         """P_inf(u) (column p_inf) on log-spaced u (mu = inf: the collapse column equals p_inf)."""
+        if self.module is not None:
+            u = np.geomspace(u_min, u_max, points)
+            return {"u": u, "p_inf": self.module.theory.ratio_density(u, dim=dim, kappa=float(kappa))}
         return self._run(["--dim", str(dim), "--kappa", repr(float(kappa)), "--table", "u", "--mu", "inf",
                           "--u-min", repr(float(u_min)), "--u-max", repr(float(u_max)),
                           "--points", str(points)])[1]
 
     def end_points(self, dim, kappa):
         """z at mu = 0 and at mu = inf (z_frictionless, z_infinite_friction)."""
+        if self.module is not None:
+            z = self.module.theory.z(np.array([0.0, np.inf]), dim=dim, kappa=float(kappa))
+            return float(z[0]), float(z[1])
         out, _ = self._run(["--dim", str(dim), "--kappa", repr(float(kappa)), "--mu", "1"], table=False)
         return float(out["z_frictionless"]), float(out["z_infinite_friction"])
 
