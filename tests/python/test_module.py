@@ -47,6 +47,17 @@ def packing2d(tmp_path_factory):
     return make_packing(tmp_path_factory.mktemp("p2") / "p2.h5", 2, 1e3)
 
 
+def assert_same_packing(a, b):
+    assert a.dim == b.dim
+    for name in ARRAYS:
+        x, y = getattr(a, name), getattr(b, name)
+        assert x.dtype == y.dtype and x.shape == y.shape, name
+        np.testing.assert_array_equal(x, y, err_msg=name)
+    assert a.metadata == b.metadata
+    assert a.protocol.keys() == b.protocol.keys()
+    assert a.checksum() == b.checksum()
+
+
 def close(a, b, rel=1e-12):
     if a is None or b is None:  # an undefined value (no backbone) is None in Python, null in JSON
         return a is None and b is None
@@ -89,12 +100,7 @@ def test_round_trip_through_python(which, request, tmp_path):
     out = tmp_path / "copy.h5"
     a.save(str(out))
     b = granjam.Packing.load(str(out))
-    assert b.dim == a.dim
-    for name in ARRAYS:
-        x, y = getattr(a, name), getattr(b, name)
-        assert x.dtype == y.dtype and x.shape == y.shape, name
-        np.testing.assert_array_equal(x, y, err_msg=name)
-    assert b.metadata == a.metadata
+    assert_same_packing(a, b)
     assert b.stored_checksum == a.stored_checksum  # the same content, the same checksum
     if a.dim == 2:
         assert a.angular_velocity.shape == (a.n,) and a.position.shape == (a.n, 2)
@@ -210,17 +216,6 @@ def test_write_failure_is_a_runtime_error(packing3d, tmp_path):
 # The options of the CLI packings above (make_packing), as pack() keywords.
 PACK3D = dict(dim=3, n=120, mu=0.3, pressure=1e6, threads=1)
 PACK2D = dict(dim=2, n=120, mu=0.3, pressure=1e3)
-
-
-def assert_same_packing(a, b):
-    assert a.dim == b.dim
-    for name in ARRAYS:
-        x, y = getattr(a, name), getattr(b, name)
-        assert x.dtype == y.dtype and x.shape == y.shape, name
-        np.testing.assert_array_equal(x, y, err_msg=name)
-    assert a.metadata == b.metadata
-    assert a.protocol.keys() == b.protocol.keys()
-    assert a.checksum() == b.checksum()
 
 
 @pytest.fixture(scope="module")
