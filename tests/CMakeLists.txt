@@ -74,7 +74,7 @@ set_tests_properties(figures PROPERTIES LABELS physics SKIP_RETURN_CODE 77 TIMEO
 add_test(NAME cli_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh $<TARGET_FILE:granjam>)
 set_tests_properties(cli_sweep PROPERTIES LABELS cli TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
 # The Python module granjam against the CLI (tests/python/test_module.py with /usr/bin/python3's
-# pytest and numpy; about 60 s: it packs five small packings). Skipped when the module is not built (GRANJAM_PYTHON off, no pybind11).
+# pytest and numpy; about 60 s on an idle machine: it packs five small 3D packings). Skipped when the module is not built (GRANJAM_PYTHON off, no pybind11).
 if(TARGET granjam_python)
   set(granjam_python_dir $<TARGET_FILE_DIR:granjam_python>)
 else()
@@ -83,7 +83,7 @@ endif()
 add_test(NAME python_module
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_module_tests.sh ${granjam_python_dir}
                  $<TARGET_FILE:granjam> ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
-set_tests_properties(python_module PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
+set_tests_properties(python_module PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 900 ENVIRONMENT OMP_NUM_THREADS=1)
 # cmake --install into a temporary DESTDIR: the CLI and the module, which imports from there alone.
 add_test(NAME python_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_install_check.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(python_install PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)

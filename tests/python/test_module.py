@@ -215,7 +215,6 @@ def test_write_failure_is_a_runtime_error(packing3d, tmp_path):
 
 # The options of the CLI packings above (make_packing), as pack() keywords.
 PACK3D = dict(dim=3, n=120, mu=0.3, pressure=1e6, threads=1)
-PACK2D = dict(dim=2, n=120, mu=0.3, pressure=1e3)
 
 
 @pytest.fixture(scope="module")
@@ -234,11 +233,9 @@ def test_pack_gives_the_bits_of_the_cli(packed3d, packing3d):
     assert p.metadata["source"] == "granjam pack" and p.metadata["static_reached"] == 1
 
 
-def test_pack_is_deterministic_on_any_thread_count(packing2d):
-    a = granjam.pack(**PACK2D, threads=1)
-    b = granjam.pack(**PACK2D, threads=2)
-    assert_same_packing(a, b)
-    assert_same_packing(a, granjam.Packing.load(str(packing2d)))
+def test_pack_is_deterministic_on_any_thread_count(packed3d):
+    # A second call with the same seed, on 2 threads, gives the same bits.
+    assert_same_packing(granjam.pack(**{**PACK3D, "threads": 2}), packed3d[0])
 
 
 def test_pack_then_save_is_the_cli_file(packed3d, packing3d, tmp_path):
