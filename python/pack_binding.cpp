@@ -181,17 +181,7 @@ const std::map<std::string, Setter>& setters() {
 
 /// The material as granjam pack's --youngs-modulus/--shear-modulus, --poisson, --density.
 Material material_of(const PackCall& c) {
-  if (c.youngs_modulus && c.shear_modulus)
-    throw InputError("--shear-modulus", "give either --youngs-modulus or --shear-modulus, not both");
-  require_poisson_ratio("--poisson", c.poisson);
-  require_positive("--density", c.density);
-  if (c.youngs_modulus) {
-    require_positive("--youngs-modulus", *c.youngs_modulus);
-    return Material{*c.youngs_modulus, c.poisson, c.density};
-  }
-  const double g = c.shear_modulus.value_or(29e9);
-  require_positive("--shear-modulus", g);
-  return Material::from_shear_modulus(g, c.poisson, c.density);
+  return material_from_options(c.youngs_modulus, c.shear_modulus, c.poisson, c.density);
 }
 
 const char* stage_name(PackStage s) {

@@ -28,15 +28,7 @@ void MaterialOptions::add_to(CLI::App& app) {
 }
 
 Material MaterialOptions::material() const {
-  require_poisson_ratio("--poisson", poisson_ratio);
-  require_positive("--density", density);
-  if (youngs_modulus) {
-    require_positive("--youngs-modulus", *youngs_modulus);
-    return Material{*youngs_modulus, poisson_ratio, density};
-  }
-  const double g = shear_modulus.value_or(29e9);
-  require_positive("--shear-modulus", g);
-  return Material::from_shear_modulus(g, poisson_ratio, density);
+  return material_from_options(youngs_modulus, shear_modulus, poisson_ratio, density);
 }
 
 CLI::Option* add_friction_option(CLI::App& app, double& mu, const std::string& description) {

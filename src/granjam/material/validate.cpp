@@ -43,4 +43,19 @@ void validate_material(const Material& m, const std::string& youngs_name, const 
   require_positive(density_name, m.density);
 }
 
+Material material_from_options(const std::optional<double>& youngs_modulus, const std::optional<double>& shear_modulus,
+                               double poisson_ratio, double density) {
+  if (youngs_modulus && shear_modulus)
+    throw InputError("--shear-modulus", "give either --youngs-modulus or --shear-modulus, not both");
+  require_poisson_ratio("--poisson", poisson_ratio);
+  require_positive("--density", density);
+  if (youngs_modulus) {
+    require_positive("--youngs-modulus", *youngs_modulus);
+    return Material{*youngs_modulus, poisson_ratio, density};
+  }
+  const double g = shear_modulus.value_or(29e9);
+  require_positive("--shear-modulus", g);
+  return Material::from_shear_modulus(g, poisson_ratio, density);
+}
+
 }  // namespace granjam
