@@ -473,5 +473,36 @@ TYPED_TEST(NeighborListTest, EngineRebuildsOnCompressionAlone) {
   EXPECT_GT(touching_seen, 0u) << "the lattice was not compressed into contact";
 }
 
+
+// The drift's division-free wrap (PeriodicBox::wrap_after_step) against the general floor-based
+// wrap: equal on positions up to one length outside the box, the edges and -0.0 included, and
+// inside [0, L) always.
+TEST(PeriodicBoxWrap, AfterStepEqualsTheGeneralWrap) {
+  const PeriodicBox<3> box(Vec<3>{{1e-3, 2.5e-3, 7e-4}});
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 2.0);
+  auto check = [&](const Vec<3>& x) {
+    const Vec<3> a = box.wrap_after_step(x), b = box.wrap(x);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(a[k], b[k]) << x[k] << " on axis " << k;
+      EXPECT_TRUE(a[k] >= 0.0 && a[k] < box.lengths()[k]) << x[k];
+    }
+  };
+  for (int trial = 0; trial < 100000; ++trial) {
+    Vec<3> x;
+    for (int k = 0; k < 3; ++k) x[k] = u(rng) * box.lengths()[k];
+    check(x);
+  }
+  for (int k = 0; k < 3; ++k) {
+    const double l = box.lengths()[k];
+    for (double v : {0.0, -0.0, l, std::nextafter(l, 0.0), -std::numeric_limits<double>::denorm_min(), -1e-20, -l,
+                     std::nextafter(2.0 * l, 0.0)}) {
+      Vec<3> x{{0.5e-3, 0.5e-3, 0.5e-3}};
+      x[k] = v;
+      check(x);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace granjam

@@ -282,12 +282,7 @@ void Engine<D>::run(std::uint64_t steps) {
 template <int D>
 const std::vector<ContactSlot<D>>& Engine<D>::slots() const {
   if (!views_valid_) {
-    slot_view_.resize(contacts_.count);
-    history_view_.resize(contacts_.count);
-    for (std::size_t s = 0; s < contacts_.count; ++s) {
-      slot_view_[s] = contacts_.slot(s);
-      history_view_[s] = contacts_.history(s);
-    }
+    contacts_.to_records(slot_view_, history_view_);
     views_valid_ = true;
   }
   return slot_view_;
@@ -314,13 +309,11 @@ void Engine<D>::save_state(io::BinaryWriter& out) const {
   out.put(box_.strain_rate());
   particles_.for_each_array([&](const auto& field) { out.put_vector(field); });
   neighbors_.save_state(out);
-  // The checkpoint keeps one ContactSlot and one TangentialHistory per listed pair.
-  std::vector<ContactSlot<D>> slots(contacts_.count);
-  std::vector<TangentialHistory<D>> histories(contacts_.count);
-  for (std::size_t s = 0; s < contacts_.count; ++s) {
-    slots[s] = contacts_.slot(s);
-    histories[s] = contacts_.history(s);
-  }
+  // The checkpoint keeps one ContactSlot and one TangentialHistory per listed pair (transient
+  // copies, not the cached views).
+  std::vector<ContactSlot<D>> slots;
+  std::vector<TangentialHistory<D>> histories;
+  contacts_.to_records(slots, histories);
   out.put_vector(slots);
   out.put_vector(histories);
   out.put<std::uint64_t>(walls_.size());
@@ -353,11 +346,7 @@ void Engine<D>::restore_dynamics(io::BinaryReader& in) {
   in.get_vector(histories);
   if (slots.size() != neighbors_.pair_count() || histories.size() != neighbors_.pair_count())
     throw std::runtime_error("contact slots do not match the neighbour list");
-  contacts_.assign_zero(slots.size());
-  for (std::size_t s = 0; s < slots.size(); ++s) {
-    contacts_.set_slot(s, slots[s]);
-    contacts_.set_history(s, histories[s]);
-  }
+  contacts_.from_records(slots, histories);
   contacts_.set_pair_constants(neighbors_.first_data(), neighbors_.second_data(), particles_.radius.data(),
                                particles_.mass.data());
   views_valid_ = false;

@@ -117,6 +117,24 @@ struct ContactArrays {
     overlap[s] = c.overlap;
     sliding[s] = c.sliding ? 1.0 : 0.0;
   }
+  /// One ContactSlot and one TangentialHistory per listed pair (the checkpoint's records and the
+  /// engine's slots() view).
+  void to_records(std::vector<ContactSlot<D>>& slots, std::vector<TangentialHistory<D>>& histories) const {
+    slots.resize(count);
+    histories.resize(count);
+    for (std::size_t s = 0; s < count; ++s) {
+      slots[s] = slot(s);
+      histories[s] = history(s);
+    }
+  }
+  /// The inverse of to_records (the pair constants are set separately).
+  void from_records(const std::vector<ContactSlot<D>>& slots, const std::vector<TangentialHistory<D>>& histories) {
+    assign_zero(slots.size());
+    for (std::size_t s = 0; s < slots.size(); ++s) {
+      set_slot(s, slots[s]);
+      set_history(s, histories[s]);
+    }
+  }
   std::size_t memory_bytes() const {
     return sizeof(double) * (force.capacity() + normal_cross_tangential.capacity() + normal_force.capacity() +
                              overlap.capacity() + sliding.capacity() + spring.capacity() + spring_radius.capacity() +
