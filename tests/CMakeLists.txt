@@ -23,6 +23,8 @@ granjam_test(test_engine_rules physics physics/test_engine_rules.cpp)
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh $<TARGET_FILE:granjam>)
 set_tests_properties(cli_contract PROPERTIES LABELS cli)
 granjam_test(test_lammps_data unit unit/test_lammps_data.cpp)
+granjam_test(test_periodic_tiling unit unit/test_periodic_tiling.cpp)
+granjam_test(test_balanced_split unit unit/test_balanced_split.cpp)
 granjam_test(test_visual_formats unit unit/test_visual_formats.cpp)
 granjam_test(test_packing_file unit unit/test_packing_file.cpp)
 # The checksum tests alter written files with the HDF5 C API.

@@ -19,6 +19,7 @@
 #include "granjam/dynamics/observables.hpp"
 #include "granjam/io/lammps_data.hpp"
 #include "granjam/setup/dense_packing.hpp"
+#include "granjam/setup/periodic_tiling.hpp"
 #include "granjam/util/errors.hpp"
 
 namespace granjam::cli {
@@ -36,6 +37,7 @@ struct BenchOptions {
   std::vector<int> dims{3, 2};
   long long n = 10000;
   long long steps = 5000;
+  int tile = 1;
   std::vector<int> threads{1};
   double mu = 0.3;
   double time_step = 5e-9;
@@ -106,8 +108,9 @@ std::vector<nlohmann::json> run_dim(const BenchOptions& o) {
     s.tangential_damping_factor = 1.0;
     s.time_step = o.time_step;
     s.skin = o.skin;
-    Particles<D> grains = packing.particles;  // tangential history starts at zero
-    Engine<D> engine(s, packing.box, std::move(grains));
+    // Tangential history starts at zero; --tile K runs K^D copies side by side (periodic_tiling.hpp).
+    TiledPacking<D> tiled = tile_periodic(packing.box, packing.particles, o.tile);
+    Engine<D> engine(s, tiled.box, std::move(tiled.particles));
     const std::size_t contacts_start = touching_pairs(engine);
     const double pressure_start = stress(engine).pressure();
     const std::uint64_t builds_before = engine.neighbor_builds();
@@ -118,6 +121,7 @@ std::vector<nlohmann::json> run_dim(const BenchOptions& o) {
     nlohmann::json run = {{"dim", D},
                           {"n", engine.particles().size()},
                           {"threads", threads},
+                          {"tile", o.tile},
                           {"steps", o.steps},
                           {"seconds", seconds},
                           {"particle_steps_per_second", n * static_cast<double>(o.steps) / seconds},
@@ -148,6 +152,10 @@ void register_bench(CLI::App& app) {
   cmd->add_option("--dim", o->dims, "dimensions to run (3, 2 or both)")->delimiter(',')->capture_default_str();
   cmd->add_option("--n", o->n, "number of grains")->capture_default_str();
   cmd->add_option("--steps", o->steps, "timed steps per run")->capture_default_str();
+  cmd->add_option("--tile", o->tile,
+                  "run K^D copies of the packing side by side (K times the box on each axis), e.g. "
+                  "--n 15625 --tile 4 for 10^6 spheres")
+      ->capture_default_str();
   cmd->add_option("--threads", o->threads, "OpenMP thread counts, e.g. 1,2")->delimiter(',')->capture_default_str();
   add_friction_option(*cmd, o->mu, "friction coefficient (default 0.3)");
   cmd->add_option("--time-step", o->time_step, "time step [s]")->capture_default_str();
@@ -158,6 +166,7 @@ void register_bench(CLI::App& app) {
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
   cmd->callback([o] {
     if (o->n < 2) throw InputError("--n", fmt::format("must be at least 2 (got {})", o->n));
+    if (o->tile < 1) throw InputError("--tile", fmt::format("must be at least 1 (got {})", o->tile));
     if (o->steps < 1) throw InputError("--steps", fmt::format("must be at least 1 (got {})", o->steps));
     for (int t : o->threads)
       if (t < 1) throw InputError("--threads", fmt::format("must be at least 1 (got {})", t));

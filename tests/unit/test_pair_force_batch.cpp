@@ -12,6 +12,10 @@
 
 #include <gtest/gtest.h>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 #include "granjam/contact/contact_kinematics.hpp"
 #include "granjam/contact/hertz_mindlin.hpp"
 #include "granjam/dynamics/pair_force_batch.hpp"
@@ -60,8 +64,9 @@ struct PairSystem {
   }
 };
 
+/// `split`, if given, shares the blocks between the threads of the loop (util/balanced_split.hpp).
 template <int D>
-void batch_equals_scalar_law(double mu, std::size_t pairs) {
+void batch_equals_scalar_law(double mu, std::size_t pairs, BalancedSplit* split = nullptr) {
   std::mt19937_64 rng(20261212 + D + pairs);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double box_length = 1e-3;
@@ -112,7 +117,8 @@ void batch_equals_scalar_law(double mu, std::size_t pairs) {
     w[j] = random_spin<D>(rng, spin);
   }
   const double dt = 5e-9;
-  const PairForceInputs<D> in = sys.inputs(box, mu, 0.3, dt);
+  PairForceInputs<D> in = sys.inputs(box, mu, 0.3, dt);
+  in.split = split;
   ContactArrays<D> c = sys.zero_contacts();
   // Loaded springs on two thirds of the pairs (a third of them beyond the Coulomb cap).
   std::vector<TangentialHistory<D>> before(pairs);
@@ -157,7 +163,9 @@ void batch_equals_scalar_law(double mu, std::size_t pairs) {
     EXPECT_TRUE(same_bits(c.history(s).contact_radius, h.contact_radius)) << s;
     const Angular<D> torque_direction = cross(k.normal, f.tangential_force);
     if constexpr (D == 3) {
-      for (int a = 0; a < 3; ++a) EXPECT_TRUE(same_bits(c.normal_cross_tangential_of(s)[a], torque_direction[a])) << s;
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_TRUE(same_bits(c.normal_cross_tangential_of(s)[a], torque_direction[a])) << s;
+      }
     } else {
       EXPECT_TRUE(same_bits(c.normal_cross_tangential_of(s), torque_direction)) << s;
     }
@@ -166,7 +174,9 @@ void batch_equals_scalar_law(double mu, std::size_t pairs) {
   if (pairs >= 500) {
     EXPECT_GT(touching, pairs / 4);
     EXPECT_LT(touching, pairs);
-    if (std::isfinite(mu) && mu > 0.0) EXPECT_GT(sliding, 0u);
+    if (std::isfinite(mu) && mu > 0.0) {
+      EXPECT_GT(sliding, 0u);
+    }
   }
 }
 
@@ -181,6 +191,25 @@ TEST(PairForceBatch, PartialBlocksAndPadding) {
     batch_equals_scalar_law<3>(0.3, pairs);
     batch_equals_scalar_law<2>(0.3, pairs);
   }
+}
+
+// The blocks a thread takes do not change a bit: unequal shares on 2 and 3 threads, every lane
+// still equal to the scalar law.
+TEST(PairForceBatch, AnySplitBetweenThreadsGivesTheSameBits) {
+#ifdef _OPENMP
+  const int threads_before = omp_get_max_threads();
+  for (const std::vector<double>& shares : std::vector<std::vector<double>>{{0.9, 0.1}, {0.02, 0.98}, {0.5, 0.2, 0.3}}) {
+    omp_set_num_threads(static_cast<int>(shares.size()));
+    BalancedSplit split;
+    split.set_shares(shares);
+    batch_equals_scalar_law<3>(0.3, 2000, &split);
+    split.set_shares(shares);
+    batch_equals_scalar_law<2>(0.3, 2000, &split);
+  }
+  omp_set_num_threads(threads_before);
+#else
+  GTEST_SKIP() << "built without OpenMP";
+#endif
 }
 
 TEST(PairForceBatch, ReportsARunawayOverlap) {

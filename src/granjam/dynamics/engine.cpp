@@ -77,7 +77,7 @@ void Engine<D>::refresh() {
 template <int D>
 bool Engine<D>::list_needs_rebuild() const {
   try {
-    return neighbors_.needs_rebuild(particles_.position, box_);
+    return neighbors_.needs_rebuild(particles_.position, box_, rebuild_check_split_);
   } catch (const BlowUpError& e) {  // the list does not know the step
     throw BlowUpError(fmt::format("blow-up at step {}: {}; reduce --time-step (now {:.3g} s)", step_, e.what(),
                                   settings_.time_step));
@@ -169,6 +169,7 @@ void Engine<D>::compute_forces(double history_dt, double half_kick) {
   pairs.law = pair_law_;
   pairs.history_dt = dt;
   pairs.overlap_limit = overlap_limit;
+  pairs.split = &force_split_;
   const bool runaway = evaluate_pair_forces<D>(pairs, contacts_);
   views_valid_ = false;
   if (runaway) {
@@ -191,54 +192,58 @@ void Engine<D>::compute_forces(double history_dt, double half_kick) {
   const std::size_t n_walls = walls_.size();
   const double gamma_b = settings_.background_damping;
   bool wall_runaway = false;
-#pragma omp parallel for schedule(static) reduction(|| : wall_runaway) if (n > kParallelThreshold)
-  for (std::size_t p = 0; p < n; ++p) {
-    Vec<D> force{};
-    Angular<D> torque{};
-    for (std::size_t q = neighbors_.incident_begin(p); q < neighbors_.incident_end(p); ++q) {
-      const std::int64_t code = neighbors_.incident(q);
-      const std::size_t s = static_cast<std::size_t>(code >= 0 ? code : ~code);
-      // (M8): torque (R_p - delta/2) n x F_t on either grain of the pair.
-      const double arm = radius[p] - 0.5 * contacts_.overlap[s];
-      // +F on the first grain, -F on the second; a multiplication by -1 is exact, so this is
-      // the subtraction's bits without the unpredictable branch.
-      force += (code >= 0 ? 1.0 : -1.0) * contacts_.force_on_first(s);
-      torque += arm * contacts_.normal_cross_tangential_of(s);
-    }
-    for (std::size_t wi = 0; wi < n_walls; ++wi) {
-      const Wall& wall = walls_[wi];
-      WallContact<D>& c = wall_contacts_[p * n_walls + wi];
-      const double overlap = radius[p] - wall.side * (x[p][wall.axis] - wall.position);
-      if (!(overlap > 0.0)) {
-        c = WallContact<D>{};
-        continue;
+#pragma omp parallel reduction(|| : wall_runaway) if (n > kParallelThreshold)
+  {
+    const BalancedShare share(gather_split_, n);
+    for (std::size_t p = share.begin(); p < share.end(); ++p) {
+      Vec<D> force{};
+      Angular<D> torque{};
+      for (std::size_t q = neighbors_.incident_begin(p); q < neighbors_.incident_end(p); ++q) {
+        const std::int64_t code = neighbors_.incident(q);
+        const std::size_t s = static_cast<std::size_t>(code >= 0 ? code : ~code);
+        // (M8): torque (R_p - delta/2) n x F_t on either grain of the pair.
+        const double arm = radius[p] - 0.5 * contacts_.overlap[s];
+        // +F on the first grain, -F on the second; a multiplication by -1 is exact, so this is
+        // the subtraction's bits without the unpredictable branch.
+        force += (code >= 0 ? 1.0 : -1.0) * contacts_.force_on_first(s);
+        torque += arm * contacts_.normal_cross_tangential_of(s);
       }
-      if (!(overlap < overlap_limit * radius[p])) wall_runaway = true;
-      Vec<D> normal{};
-      normal[wall.axis] = -wall.side;  // from the grain towards the wall
-      double arm = 0.0;
-      const ContactKinematics<D> k =
-          wall_contact_kinematics<D>(normal, overlap, GrainView<D>{v[p], w[p], radius[p], mass[p]}, arm);
-      const ContactForce<D> f = hertz_mindlin_contact(wall_law_, k, dt, c.history);
-      c.force = f.tangential_force - f.normal_force * k.normal;
-      c.torque = arm * cross(k.normal, f.tangential_force);
-      c.normal_force = f.normal_force;
-      c.overlap = overlap;
-      c.sliding = f.sliding;
-      force += c.force;
-      torque += c.torque;
-    }
-    if (gamma_b > 0.0) {
-      force -= (gamma_b * mass[p]) * v[p];
-      torque -= (gamma_b / particles_.inverse_inertia[p]) * w[p];
-    }
-    particles_.force[p] = force;
-    particles_.torque[p] = torque;
-    if (half_kick != 0.0) {  // velocity Verlet's second half kick, fused into the gather
-      particles_.velocity[p] += (half_kick * particles_.inverse_mass[p]) * force;
-      particles_.angular_velocity[p] += (half_kick * particles_.inverse_inertia[p]) * torque;
+      for (std::size_t wi = 0; wi < n_walls; ++wi) {
+        const Wall& wall = walls_[wi];
+        WallContact<D>& c = wall_contacts_[p * n_walls + wi];
+        const double overlap = radius[p] - wall.side * (x[p][wall.axis] - wall.position);
+        if (!(overlap > 0.0)) {
+          c = WallContact<D>{};
+          continue;
+        }
+        if (!(overlap < overlap_limit * radius[p])) wall_runaway = true;
+        Vec<D> normal{};
+        normal[wall.axis] = -wall.side;  // from the grain towards the wall
+        double arm = 0.0;
+        const ContactKinematics<D> k =
+            wall_contact_kinematics<D>(normal, overlap, GrainView<D>{v[p], w[p], radius[p], mass[p]}, arm);
+        const ContactForce<D> f = hertz_mindlin_contact(wall_law_, k, dt, c.history);
+        c.force = f.tangential_force - f.normal_force * k.normal;
+        c.torque = arm * cross(k.normal, f.tangential_force);
+        c.normal_force = f.normal_force;
+        c.overlap = overlap;
+        c.sliding = f.sliding;
+        force += c.force;
+        torque += c.torque;
+      }
+      if (gamma_b > 0.0) {
+        force -= (gamma_b * mass[p]) * v[p];
+        torque -= (gamma_b / particles_.inverse_inertia[p]) * w[p];
+      }
+      particles_.force[p] = force;
+      particles_.torque[p] = torque;
+      if (half_kick != 0.0) {  // velocity Verlet's second half kick, fused into the gather
+        particles_.velocity[p] += (half_kick * particles_.inverse_mass[p]) * force;
+        particles_.angular_velocity[p] += (half_kick * particles_.inverse_inertia[p]) * torque;
+      }
     }
   }
+  gather_split_.update();
   if (wall_runaway)
     throw BlowUpError(fmt::format("blow-up at step {}: a grain overlaps a wall by more than {} of its radius; "
                                   "reduce --time-step (now {:.3g} s)",
@@ -254,14 +259,18 @@ void Engine<D>::kick_and_drift(double dt) {
   bool deforming = false;
   for (int k = 0; k < D; ++k) deforming = deforming || stretch[k] != 1.0;
   if (deforming) box_.scale_lengths(stretch);
-#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.velocity[i] += (half_dt * p.inverse_mass[i]) * p.force[i];
-    p.angular_velocity[i] += (half_dt * p.inverse_inertia[i]) * p.torque[i];
-    Vec<D> xi = p.position[i] + dt * p.velocity[i];
-    if (deforming) xi = hadamard(xi, stretch);  // affine remap: x -> x L(t+dt)/L(t)
-    p.position[i] = box_.wrap_after_step(xi);
+#pragma omp parallel if (n > kParallelThreshold)
+  {
+    const BalancedShare share(drift_split_, n);
+    for (std::size_t i = share.begin(); i < share.end(); ++i) {
+      p.velocity[i] += (half_dt * p.inverse_mass[i]) * p.force[i];
+      p.angular_velocity[i] += (half_dt * p.inverse_inertia[i]) * p.torque[i];
+      Vec<D> xi = p.position[i] + dt * p.velocity[i];
+      if (deforming) xi = hadamard(xi, stretch);  // affine remap: x -> x L(t+dt)/L(t)
+      p.position[i] = box_.wrap_after_step(xi);
+    }
   }
+  drift_split_.update();
 }
 
 template <int D>

@@ -136,6 +136,10 @@ class Engine {
   mutable std::vector<TangentialHistory<D>> history_view_;
   mutable bool views_valid_ = false;
   std::vector<WallContact<D>> wall_contacts_;
+  /// Thread shares of the per-step loops, sized by measured speed (util/balanced_split.hpp);
+  /// they move work between threads, never the results.
+  BalancedSplit force_split_, gather_split_, drift_split_;
+  mutable BalancedSplit rebuild_check_split_;
   double time_ = 0.0;
   std::uint64_t step_ = 0;
   std::uint64_t neighbor_builds_ = 0;

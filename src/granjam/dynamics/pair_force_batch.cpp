@@ -201,11 +201,13 @@ bool evaluate_all_blocks(const PairForceInputs<D>& in, ContactArrays<D>& contact
   const std::size_t m = contacts.count;
   const std::size_t blocks = (m + kBlockPairs - 1) / kBlockPairs;
   bool runaway = false;
+  BalancedSplit equal;
+  BalancedSplit& split = in.split != nullptr ? *in.split : equal;
 #pragma omp parallel reduction(|| : runaway) if (m > kParallelThreshold)
   {
     PairBatch<D> batch;  // one per thread, on its stack
-#pragma omp for schedule(static)
-    for (std::size_t blk = 0; blk < blocks; ++blk) {
+    const BalancedShare share(split, blocks);  // contiguous blocks; the bits do not depend on it
+    for (std::size_t blk = share.begin(); blk < share.end(); ++blk) {
       const std::size_t begin = blk * kBlockPairs;
       const std::size_t end = begin + kBlockPairs < m ? begin + kBlockPairs : m;
       const std::size_t padded = stage_block<D>(in, begin, end, batch);
@@ -213,6 +215,7 @@ bool evaluate_all_blocks(const PairForceInputs<D>& in, ContactArrays<D>& contact
       if (evaluate_lanes<D, F>(batch, rows, padded, in.law, in.history_dt, in.overlap_limit)) runaway = true;
     }
   }
+  split.update();
   return runaway;
 }
 

@@ -20,6 +20,7 @@
 #include "granjam/geometry/vec.hpp"
 #include "granjam/material/material.hpp"
 #include "granjam/util/aligned_allocator.hpp"
+#include "granjam/util/balanced_split.hpp"
 
 namespace granjam {
 
@@ -158,6 +159,8 @@ struct PairForceInputs {
   double history_dt = 0.0;
   /// Blow-up limit on delta / min(R_i, R_j).
   double overlap_limit = 0.1;
+  /// How the blocks are split between threads (util/balanced_split.hpp); equal shares if null.
+  BalancedSplit* split = nullptr;
 };
 
 /// Evaluates every listed pair of `contacts` (OpenMP-parallel over blocks), updating its springs.

@@ -160,7 +160,8 @@ void VerletList<D>::build_incidence() {
 }
 
 template <int D>
-bool VerletList<D>::needs_rebuild(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box) const {
+bool VerletList<D>::needs_rebuild(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box,
+                                  BalancedSplit& split) const {
   if (!built_ || position.size() != reference_reduced_.size()) return true;
   double stretch = 1e300;
   for (int k = 0; k < D; ++k) stretch = std::fmin(stretch, box.lengths()[k] / reference_lengths_[k]);
@@ -170,13 +171,17 @@ bool VerletList<D>::needs_rebuild(const std::vector<Vec<D>>& position, const Per
   // flag it lets the loop vectorise.
   double sum_disp2 = 0.0;
   const std::size_t n = position.size();
-#pragma omp parallel for schedule(static) reduction(max : max_disp2) reduction(+ : sum_disp2) if (n > kParallelThreshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec<D> d = box.minimum_image(position[i] - hadamard(reference_reduced_[i], box.lengths()));
-    const double d2 = dot(d, d);
-    sum_disp2 += d2;
-    max_disp2 = d2 > max_disp2 ? d2 : max_disp2;
+#pragma omp parallel reduction(max : max_disp2) reduction(+ : sum_disp2) if (n > kParallelThreshold)
+  {
+    const BalancedShare share(split, n);
+    for (std::size_t i = share.begin(); i < share.end(); ++i) {
+      const Vec<D> d = box.minimum_image(position[i] - hadamard(reference_reduced_[i], box.lengths()));
+      const double d2 = dot(d, d);
+      sum_disp2 += d2;
+      max_disp2 = d2 > max_disp2 ? d2 : max_disp2;
+    }
   }
+  split.update();
   if (!std::isfinite(sum_disp2)) throw BlowUpError("a grain position became non-finite (NaN or inf)");
   return stretch * cutoff_ - 2.0 * std::sqrt(max_disp2) < contact_range_;
 }

@@ -8,6 +8,7 @@
 
 #include "granjam/geometry/periodic_box.hpp"
 #include "granjam/geometry/vec.hpp"
+#include "granjam/util/balanced_split.hpp"
 
 namespace granjam {
 namespace io {
@@ -25,7 +26,12 @@ class VerletList {
   /// True when the list may miss a touching pair: with lambda the smallest box stretch since
   /// the build and d_max the largest grain displacement relative to the affine flow,
   /// lambda (2 R_max + skin) - 2 d_max < 2 R_max. Throws BlowUpError on non-finite positions.
-  bool needs_rebuild(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box) const;
+  /// `split` shares the loop between threads (util/balanced_split.hpp).
+  bool needs_rebuild(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box, BalancedSplit& split) const;
+  bool needs_rebuild(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box) const {
+    BalancedSplit equal;
+    return needs_rebuild(position, box, equal);
+  }
 
   std::size_t pair_count() const { return pair_j_.size(); }
   std::size_t particle_count() const { return row_offset_.empty() ? 0 : row_offset_.size() - 1; }
