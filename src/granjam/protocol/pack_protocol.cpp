@@ -97,10 +97,9 @@ void PackProtocol<D>::start_rung() {
   const double density = settings_.engine.material.density;
   const double target_stress = bulk_stress<D>(target, mean_diameter_);
   controller_.target = target;
-  // Compression only: the box stops wherever p > (1 - tol) p_t, the pressure that counts as
-  // reached, so that a packing that qualifies relaxes in a box at rest; otherwise half the
-  // tolerance on either side.
-  controller_.dead_band = (settings_.compression_only ? 1.0 : 0.5) * settings_.criteria.pressure_tolerance;
+  // Compression only: no dead band until p >= p_t, then the whole tolerance below it (advance());
+  // otherwise half the tolerance on either side.
+  controller_.dead_band = settings_.compression_only ? 0.0 : 0.5 * settings_.criteria.pressure_tolerance;
   controller_.max_strain_rate =
       PressureController::strain_rate_bound(settings_.inertial_number, target_stress, density, mean_diameter_);
   // Default damping: the inverse inertial time sqrt(p_t / rho) / d of the target pressure.
@@ -128,15 +127,25 @@ bool PackProtocol<D>::advance() {
   const double target = current_target();
   const double pressure = stress(engine_).contact_pressure();
   last_pressure_ = pressure;
+  const double error = controller_.relative_error(pressure);
+  const double tolerance = settings_.criteria.pressure_tolerance;
+  if (settings_.compression_only) {
+    // Hysteresis (docs/protocol.md, "Compression only"): compress until p >= p_t, then rest
+    // until static; compress again only if the packing creeps below (1 - tol) p_t. A single
+    // threshold at (1 - tol) p_t made a frictionless packing near jamming chatter there, a
+    // burst of compression every few control intervals, and never come to rest.
+    if (error <= 0.0) stage_ = PackStage::relaxation;
+    else if (error >= tolerance) stage_ = PackStage::compression;
+    controller_.dead_band = stage_ == PackStage::relaxation ? tolerance : 0.0;
+  } else if (std::fabs(error) < tolerance) {
+    stage_ = PackStage::relaxation;
+  }
   const double edot = controller_.strain_rate(pressure);
   engine_.box().set_isotropic_strain_rate(edot);
   if (pressure >= 0.5 * target)
     max_inertial_number_ = std::fmax(
         max_inertial_number_, inertial_number(edot, mean_diameter_, settings_.engine.material.density,
                                               bulk_stress<D>(pressure, mean_diameter_)));
-  const double error = controller_.relative_error(pressure);
-  if (std::fabs(error) < settings_.criteria.pressure_tolerance || (settings_.compression_only && error < 0.0))
-    stage_ = PackStage::relaxation;
   update_time_step();
   engine_.run(settings_.control_interval);
   steps_ += settings_.control_interval;
