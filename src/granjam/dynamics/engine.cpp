@@ -87,6 +87,11 @@ bool Engine<D>::list_needs_rebuild() const {
 template <int D>
 void Engine<D>::rebuild_neighbors() {
   const std::size_t n = particles_.size();
+  // Memory: the rebuild never holds more than the steady state (measured in docs/benchmarks.md).
+  // Only the springs survive it (the forces are recomputed right after); the new list's springs
+  // are filled while the old list exists, then the old list and springs go, then the rest of the
+  // new contact arrays is allocated.
+  contacts_.release_all_but_springs();
   // Grains reordered by cell for cache locality; new_place[old grain] is its new index.
   std::vector<std::uint32_t> new_place;
   if (n >= kSpatialSortThreshold) {
@@ -104,9 +109,8 @@ void Engine<D>::rebuild_neighbors() {
   VerletList<D> fresh;
   fresh.build(particles_.position, particles_.radius, box_, *settings_.skin);
   // Carry every tangential history over to the new slots.
-  contacts_.release_all_but_springs();
   ContactArrays<D> carried;
-  carried.assign_zero(fresh.pair_count());
+  carried.assign_springs_zero(fresh.pair_count());
   if (neighbors_.pair_count() > 0 && new_place.empty()) {
     // Same grain order: both lists are sorted by (i, j); merge row by row.
     for (std::size_t i = 0; i < n; ++i) {
@@ -135,8 +139,9 @@ void Engine<D>::rebuild_neighbors() {
         }
     }
   }
-  neighbors_ = std::move(fresh);
-  contacts_ = std::move(carried);
+  neighbors_ = std::move(fresh);   // frees the old list
+  contacts_ = std::move(carried);  // frees the old springs
+  contacts_.assign_state_zero();
   contacts_.set_pair_constants(neighbors_.first_data(), neighbors_.second_data(), particles_.radius.data(),
                                particles_.mass.data());
   views_valid_ = false;

@@ -58,20 +58,30 @@ struct ContactArrays {
 
   /// m listed pairs, every entry zero.
   void assign_zero(std::size_t m) {
+    assign_springs_zero(m);
+    assign_state_zero();
+  }
+  /// The springs alone, zero, for m listed pairs: a rebuild carries the histories into them, frees
+  /// the old list and springs, and only then allocates the rest (assign_state_zero), so that it
+  /// never holds more than the steady state.
+  void assign_springs_zero(std::size_t m) {
     count = m;
     stride = (m + kLaneWidth - 1) / kLaneWidth * kLaneWidth;
+    spring.assign(D * stride, 0.0);
+    spring_radius.assign(stride, 0.0);
+  }
+  /// Everything but the springs, zero, for the current count.
+  void assign_state_zero() {
     force.assign(D * stride, 0.0);
     normal_cross_tangential.assign(A * stride, 0.0);
     normal_force.assign(stride, 0.0);
     overlap.assign(stride, 0.0);
     sliding.assign(stride, 0.0);
-    spring.assign(D * stride, 0.0);
-    spring_radius.assign(stride, 0.0);
     radius_eff.assign(stride, 1.0);  // padding stays finite
     mass_eff.assign(stride, 1.0);
   }
   /// Frees everything but the springs (a list rebuild carries only those; the forces are
-  /// recomputed right after), so that a rebuild never holds two full copies of the state.
+  /// recomputed right after).
   void release_all_but_springs() {
     for (Array* a : {&force, &normal_cross_tangential, &normal_force, &overlap, &sliding, &radius_eff, &mass_eff}) Array().swap(*a);
   }
