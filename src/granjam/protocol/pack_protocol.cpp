@@ -131,12 +131,25 @@ bool PackProtocol<D>::advance() {
   const double tolerance = settings_.criteria.pressure_tolerance;
   if (settings_.compression_only) {
     // Hysteresis (docs/protocol.md, "Compression only"): compress until p >= p_t, then rest
-    // until static; compress again only if the packing creeps below (1 - tol) p_t. A single
-    // threshold at (1 - tol) p_t made a frictionless packing near jamming chatter there, a
-    // burst of compression every few control intervals, and never come to rest.
-    if (error <= 0.0) stage_ = PackStage::relaxation;
-    else if (error >= tolerance) stage_ = PackStage::compression;
-    controller_.dead_band = stage_ == PackStage::relaxation ? tolerance : 0.0;
+    // until static; compress again only once the packing, at rest in its box, has settled below
+    // (1 - tol) p_t with its kinetic energy under (tol / 10)^2 of its elastic energy, so that
+    // the pressure's own fluctuation, of order sqrt(KE / U), is a tenth of the tolerance (or
+    // at once below (1 - 10 tol) p_t).
+    // Recompressing on every dip below (1 - tol) p_t made a frictionless packing near jamming
+    // chatter: each short burst of compression fed the vibrations that made the next dip.
+    if (error <= 0.0) {
+      stage_ = PackStage::relaxation;
+    } else if (error >= tolerance && stage_ == PackStage::relaxation &&
+               steps_in_rung_ % settings_.check_interval == 0) {
+      // Far below the target (p < (1 - 10 tol) p_t: unjammed at this volume) no wait is needed.
+      bool settled = error >= 10.0 * tolerance;
+      if (!settled) {
+        const double elastic = elastic_energy(engine_).total();
+        settled = kinetic_energy(engine_.particles()).total() <= 0.01 * tolerance * tolerance * elastic;
+      }
+      if (settled) stage_ = PackStage::compression;
+    }
+    controller_.dead_band = stage_ == PackStage::relaxation ? 1.0 : 0.0;  // at rest whatever p is
   } else if (std::fabs(error) < tolerance) {
     stage_ = PackStage::relaxation;
   }
