@@ -58,33 +58,18 @@ class BalancedSplit {
       total_speed += static_cast<double>(t.items) / t.seconds;
     }
     const double floor = 0.1 / threads;
-    double sum = 0.0;
     for (std::size_t t = 0; t < timings_.size(); ++t) {
       const double measured = static_cast<double>(timings_[t].items) / timings_[t].seconds / total_speed;
       share_[t] = std::max(floor, (1.0 - kSmoothing) * share_[t] + kSmoothing * measured);
-      sum += share_[t];
     }
-    double cumulative = 0.0;
-    for (std::size_t t = 0; t < share_.size(); ++t) {
-      share_[t] /= sum;
-      cumulative += share_[t];
-      prefix_[t + 1] = cumulative;
-    }
-    prefix_.back() = 1.0;
+    normalise_shares();
   }
 
   /// Sets the shares (normalised here), for tests that move the boundaries on purpose.
   void set_shares(const std::vector<double>& shares) {
     reset(static_cast<int>(shares.size()));
-    double sum = 0.0;
-    for (double s : shares) sum += s;
-    double cumulative = 0.0;
-    for (std::size_t t = 0; t < shares.size(); ++t) {
-      share_[t] = shares[t] / sum;
-      cumulative += share_[t];
-      prefix_[t + 1] = cumulative;
-    }
-    prefix_.back() = 1.0;
+    share_ = shares;
+    normalise_shares();
   }
 
   /// The current share of thread t (equal shares before any update).
@@ -105,6 +90,19 @@ class BalancedSplit {
     share_.assign(static_cast<std::size_t>(threads), 1.0 / threads);
     prefix_.resize(static_cast<std::size_t>(threads) + 1);
     for (int t = 0; t <= threads; ++t) prefix_[static_cast<std::size_t>(t)] = static_cast<double>(t) / threads;
+    prefix_.back() = 1.0;
+  }
+
+  /// Shares summing to 1 and their running sums, the range boundaries (the last exactly 1).
+  void normalise_shares() {
+    double sum = 0.0;
+    for (double x : share_) sum += x;
+    double cumulative = 0.0;
+    for (std::size_t t = 0; t < share_.size(); ++t) {
+      share_[t] /= sum;
+      cumulative += share_[t];
+      prefix_[t + 1] = cumulative;
+    }
     prefix_.back() = 1.0;
   }
 
