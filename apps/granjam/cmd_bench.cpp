@@ -38,6 +38,7 @@ struct BenchOptions {
   long long n = 10000;
   long long steps = 5000;
   int tile = 1;
+  long long rebuild_every = 0;
   std::vector<int> threads{1};
   double mu = 0.3;
   double time_step = 5e-9;
@@ -115,7 +116,14 @@ std::vector<nlohmann::json> run_dim(const BenchOptions& o) {
     const double pressure_start = stress(engine).pressure();
     const std::uint64_t builds_before = engine.neighbor_builds();
     const auto start = std::chrono::steady_clock::now();
-    engine.run(static_cast<std::uint64_t>(o.steps));
+    if (o.rebuild_every > 0) {
+      for (long long done = 0; done < o.steps; done += o.rebuild_every) {
+        engine.run(static_cast<std::uint64_t>(std::min(o.rebuild_every, o.steps - done)));
+        engine.rebuild_and_refresh();
+      }
+    } else {
+      engine.run(static_cast<std::uint64_t>(o.steps));
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double n = static_cast<double>(engine.particles().size());
     nlohmann::json run = {{"dim", D},
@@ -156,6 +164,10 @@ void register_bench(CLI::App& app) {
                   "run K^D copies of the packing side by side (K times the box on each axis), e.g. "
                   "--n 15625 --tile 4 for 10^6 spheres")
       ->capture_default_str();
+  cmd->add_option("--rebuild-every", o->rebuild_every,
+                  "force a neighbour-list rebuild every K steps (0: only when due), to time a rebuild and "
+                  "measure its memory peak")
+      ->capture_default_str();
   cmd->add_option("--threads", o->threads, "OpenMP thread counts, e.g. 1,2")->delimiter(',')->capture_default_str();
   add_friction_option(*cmd, o->mu, "friction coefficient (default 0.3)");
   cmd->add_option("--time-step", o->time_step, "time step [s]")->capture_default_str();
@@ -166,6 +178,8 @@ void register_bench(CLI::App& app) {
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
   cmd->callback([o] {
     if (o->n < 2) throw InputError("--n", fmt::format("must be at least 2 (got {})", o->n));
+    if (o->rebuild_every < 0)
+      throw InputError("--rebuild-every", fmt::format("must be at least 0 (got {})", o->rebuild_every));
     if (o->tile < 1) throw InputError("--tile", fmt::format("must be at least 1 (got {})", o->tile));
     if (o->steps < 1) throw InputError("--steps", fmt::format("must be at least 1 (got {})", o->steps));
     for (int t : o->threads)

@@ -35,6 +35,7 @@ expect_error 2 "--threads" bench --threads 1,0
 expect_error 2 "--dim" bench --dim 4
 expect_error 2 "--n" bench --n 1
 expect_error 2 "--tile" bench --tile 0
+expect_error 2 "--rebuild-every" bench --rebuild-every -1
 expect_error 2 "/nonexistent/file.data" bench --dim 3 --packing /nonexistent/file.data
 expect_error 2 "--output" simulate --n 200 --steps 10 --quiet -o /nonexistent/dir/pack.h5
 expect_error 2 "--output" export /nonexistent.data -o /nonexistent/dir/x.xyz
@@ -73,12 +74,13 @@ else
   fail "bench --json: $(cat "$err") $(head -c 300 "$out")"
 fi
 # bench --tile 2: four copies of the cached packing, the same contacts per grain and pressure.
-if "$granjam" bench --dim 2 --n 300 --steps 5 --tile 2 --json --quiet --cache "$cache" >"$out.tiled" 2>"$err" &&
+if "$granjam" bench --dim 2 --n 300 --steps 5 --tile 2 --rebuild-every 2 --json --quiet --cache "$cache" >"$out.tiled" 2>"$err" &&
   "$python" -c '
 import json, sys
 one = json.load(open(sys.argv[1]))["runs"][0]
 four = json.load(open(sys.argv[2]))["runs"][0]
 assert four["n"] == 1200 and four["tile"] == 2 and four["contacts_start"] == 4 * one["contacts_start"], four
+assert four["neighbor_rebuilds"] == 3, four  # forced after steps 2, 4 and 5
 assert abs(four["pressure_start"] / one["pressure_start"] - 1) < 1e-9, (four, one)
 ' "$out" "$out.tiled"; then
   passed=$((passed + 1))

@@ -75,6 +75,13 @@ void Engine<D>::refresh() {
 }
 
 template <int D>
+void Engine<D>::rebuild_and_refresh() {
+  for (auto& x : particles_.position) x = box_.wrap(x);
+  rebuild_neighbors();
+  compute_forces(0.0, 0.0);
+}
+
+template <int D>
 bool Engine<D>::list_needs_rebuild() const {
   try {
     return neighbors_.needs_rebuild(particles_.position, box_, rebuild_check_split_);

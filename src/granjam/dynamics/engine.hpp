@@ -65,6 +65,9 @@ class Engine {
   /// Recomputes forces after the caller changed the state (positions, velocities, box); no time
   /// passes, so the tangential springs are carried onto the new geometry but not incremented.
   void refresh();
+  /// refresh() with a neighbour-list rebuild whether or not one is due (benchmarks of the
+  /// rebuild's cost and memory peak: granjam bench --rebuild-every).
+  void rebuild_and_refresh();
 
   const Particles<D>& particles() const { return particles_; }
   /// Mutable grain state; call refresh() after changing it.

@@ -97,8 +97,8 @@ void PackProtocol<D>::start_rung() {
   const double density = settings_.engine.material.density;
   const double target_stress = bulk_stress<D>(target, mean_diameter_);
   controller_.target = target;
-  // Compression only: no dead band until p >= p_t, then the whole tolerance below it (advance());
-  // otherwise half the tolerance on either side.
+  // Compression only: no dead band until p >= p_t, then the box rests (advance() switches the
+  // band with the stage); otherwise half the tolerance on either side.
   controller_.dead_band = settings_.compression_only ? 0.0 : 0.5 * settings_.criteria.pressure_tolerance;
   controller_.max_strain_rate =
       PressureController::strain_rate_bound(settings_.inertial_number, target_stress, density, mean_diameter_);
