@@ -57,6 +57,7 @@ add_library(granjam_core
   src/granjam/dynamics/observables.cpp
   src/granjam/dynamics/time_step_advisor.cpp
   src/granjam/dynamics/impact.cpp
+  src/granjam/dynamics/fire_relaxation.cpp
   src/granjam/setup/random_gas.cpp
   src/granjam/setup/dense_packing.cpp
   src/granjam/setup/periodic_tiling.cpp

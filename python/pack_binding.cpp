@@ -132,6 +132,11 @@ const std::map<std::string, Setter>& setters() {
     optional_number("youngs_modulus", [](PackCall& c) -> std::optional<double>& { return c.youngs_modulus; });
     optional_number("shear_modulus", [](PackCall& c) -> std::optional<double>& { return c.shear_modulus; });
     t["dim"] = [](PackCall& c, const std::string& n, py::handle v) { c.o.dim = checked_int<int>(n, v); };
+    t["relaxation"] = [](PackCall& c, const std::string& n, py::handle v) {
+      if (!py::isinstance<py::str>(v))
+        throw InputError(n, fmt::format("must be 'auto', 'fire' or 'damped' (got {})", py::repr(v).cast<std::string>()));
+      c.o.relaxation = v.cast<std::string>();
+    };
     t["n"] = [](PackCall& c, const std::string& n, py::handle v) { c.o.n = checked_int<long long>(n, v); };
     t["seed"] = [](PackCall& c, const std::string& n, py::handle v) { c.o.seed = checked_int<std::uint64_t>(n, v); };
     t["control_interval"] = [](PackCall& c, const std::string& n, py::handle v) {
@@ -325,7 +330,7 @@ dim=3, n=2000, mu=0.3 (a float, float('inf') or 'inf'), phi_init=None (0.55 in 3
 pressure=None, jamming=None (True when no pressure is given), ladder=None, seed=1, radius=50e-6,
 size_ratio=1, polydispersity=0, restitution=0.5, damping_coefficient=None, skin=None,
 youngs_modulus=None / shear_modulus=None (29e9), poisson=0.2, density=2500, inertial_number=1e-4,
-controller_gain=1, controller_floor=0.1, background_damping=None, force_tolerance=1e-4,
+controller_gain=1, controller_floor=0.1, background_damping=None, relaxation='auto', force_tolerance=1e-4,
 torque_tolerance=1e-4, kinetic_tolerance=1e-12, pressure_tolerance=1e-2, force_threshold=1e-6,
 rattler_min_contacts=None, control_interval=50, check_interval=1000, max_steps=200000000,
 threads=None (OpenMP default; the result does not depend on it),

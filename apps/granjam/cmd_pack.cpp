@@ -222,6 +222,9 @@ void register_pack(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--background-damping", o->pack.background_damping,
                   "background damping rate [1/s] (default sqrt(p_t/rho)/d)");
+  cmd->add_option("--relaxation", o->pack.relaxation,
+                  "rest phase at fixed volume: auto (fire at mu = 0, else damped), fire or damped")
+      ->capture_default_str();
   cmd->add_option("--force-tolerance", o->pack.criteria.force_tolerance, "largest net force on a non-rattler / <F_n>")
       ->capture_default_str();
   cmd->add_option("--torque-tolerance", o->pack.criteria.torque_tolerance, "largest net torque / (<F_n><R>)")

@@ -216,15 +216,50 @@ TYPED_TEST(pack_protocol, frictionless_packing_near_jamming_is_isostatic) {
   } else {
     gas = small_gas<D>(300, 5);
   }
-  const PackProtocolSettings s = settings<D>(0.0, 1e-6);
-  const PackProtocol<D> p = run_to_end(PackProtocol<D>(s, gas));
-  ASSERT_TRUE(p.finished());
-  const StaticState& st = p.last_result().state;
-  // Rigidity needs at least D (N' - 1) + 1 contacts among the N' non-rattlers; near jamming
-  // there are hardly more: z = 2D up to a fraction of a contact per grain.
-  const double non_rattlers = (1.0 - st.rattler_fraction) * 300.0;
-  EXPECT_GE(st.z, 2.0 * (D * (non_rattlers - 1.0) + 1.0) / non_rattlers - 1e-12);
-  EXPECT_LT(st.z, 2.0 * D + 0.25);
+  // Both rest phases, damped dynamics and FIRE (an energy minimiser at mu = 0), must give static,
+  // isostatic packings at random close packing: phi_J = 0.639 in 3D and 0.842 for 1:1.4 disks
+  // (O'Hern, Silbert, Liu & Nagel, PRE 68, 011306 (2003)), lower by up to about 0.015 at
+  // N = 300, where phi_J also varies by about 0.005 from one packing to the next. The two
+  // runs share the gas and the first compression, then part ways.
+  const double phi_j = D == 3 ? 0.639 : 0.842;
+  for (const RelaxationMethod method : {RelaxationMethod::damped, RelaxationMethod::fire}) {
+    SCOPED_TRACE(method == RelaxationMethod::fire ? "fire" : "damped");
+    PackProtocolSettings s = settings<D>(0.0, 1e-6);
+    s.relaxation = method;
+    const PackProtocol<D> p = run_to_end(PackProtocol<D>(s, gas));
+    ASSERT_TRUE(p.finished());
+    const StaticState& st = p.last_result().state;
+    EXPECT_TRUE(st.satisfies(s.criteria));
+    // Rigidity needs at least D (N' - 1) + 1 contacts among the N' non-rattlers; near jamming
+    // there are hardly more: z = 2D up to a fraction of a contact per grain.
+    const double non_rattlers = (1.0 - st.rattler_fraction) * 300.0;
+    EXPECT_GE(st.z, 2.0 * (D * (non_rattlers - 1.0) + 1.0) / non_rattlers - 1e-12);
+    EXPECT_LT(st.z, 2.0 * D + 0.25);
+    EXPECT_GT(st.phi, phi_j - 0.02);
+    EXPECT_LT(st.phi, phi_j + 0.005);
+  }
+}
+
+TYPED_TEST(pack_protocol, resume_inside_a_fire_relaxation_ends_with_the_same_bits) {
+  constexpr int D = TypeParam::value;
+  PackProtocolSettings s = settings<D>(0.0, 1e-5);
+  s.relaxation = RelaxationMethod::fire;
+  const GasState<D> gas = small_gas<D>(200, 8);
+  const PackProtocol<D> whole = run_to_end(PackProtocol<D>(s, gas));
+
+  PackProtocol<D> first(s, gas);
+  while (!first.finished() && first.progress().stage != PackStage::relaxation) first.advance();
+  for (int k = 0; k < 3 && !first.finished(); ++k) first.advance();  // into FIRE's run
+  ASSERT_FALSE(first.finished());
+  ASSERT_EQ(first.progress().stage, PackStage::relaxation);
+  const PackProtocol<D> resumed = run_to_end(PackProtocol<D>::resume(s, first.checkpoint()));
+
+  ASSERT_EQ(resumed.steps(), whole.steps());
+  const auto& a = whole.engine().particles();
+  const auto& b = resumed.engine().particles();
+  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), a.size() * sizeof(Vec<D>)), 0);
+  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), a.size() * sizeof(Vec<D>)), 0);
+  EXPECT_EQ(whole.engine().time_step(), resumed.engine().time_step());
 }
 
 TYPED_TEST(pack_protocol, resumed_checkpoint_ends_with_the_same_bits) {
@@ -287,6 +322,9 @@ TEST(pack_protocol_settings, bad_values_name_their_option) {
   bad = s;
   bad.engine.friction = -1.0;
   expect_option(bad, "--mu");
+  bad = s;
+  bad.relaxation = RelaxationMethod::fire;  // FIRE minimises an energy: mu = 0 only
+  expect_option(bad, "--relaxation");
 }
 
 }  // namespace

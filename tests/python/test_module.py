@@ -299,6 +299,8 @@ BAD_PACK = [
     ({"controller_gain": 0.0}, "controller_gain", ["--controller-gain", "0"]),
     ({"controller_floor": 2.0}, "controller_floor", ["--controller-floor", "2"]),
     ({"background_damping": -1.0}, "background_damping", ["--background-damping", "-1"]),
+    ({"relaxation": "steepest"}, "relaxation", ["--relaxation", "steepest"]),
+    ({"relaxation": "fire", "mu": 0.3}, "relaxation", ["--relaxation", "fire", "--mu", "0.3"]),
     ({"force_tolerance": 0.0}, "force_tolerance", ["--force-tolerance", "0"]),
     ({"kinetic_tolerance": 0.0}, "kinetic_tolerance", ["--kinetic-tolerance", "0"]),
     ({"pressure_tolerance": 0.0}, "pressure_tolerance", ["--pressure-tolerance", "0"]),
@@ -328,7 +330,7 @@ def test_bad_pack_arguments_name_the_parameter_as_the_cli_does(kwargs, parameter
 @pytest.mark.parametrize("kwargs, parameter", [
     ({"n": "many"}, "n"), ({"n": 100.5}, "n"), ({"seed": -1}, "seed"), ({"dim": True}, "dim"),
     ({"mu": "lots"}, "mu"), ({"jamming": 1}, "jamming"), ({"ladder": "1e3"}, "ladder"),
-    ({"progress": 5}, "progress"), ({"progress_every": -1.0}, "progress_every"),
+    ({"progress": 5}, "progress"), ({"progress_every": -1.0}, "progress_every"), ({"relaxation": 1}, "relaxation"),
     ({"youngs_modulus": 1e9, "shear_modulus": 1e9}, "shear_modulus"),
 ])
 def test_bad_pack_types_name_the_parameter(kwargs, parameter):

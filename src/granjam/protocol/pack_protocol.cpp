@@ -9,12 +9,16 @@
 #include "granjam/dynamics/time_step_advisor.hpp"
 #include "granjam/io/binary_stream.hpp"
 #include "granjam/material/validate.hpp"
+#include "granjam/protocol/jamming_stage_rule.hpp"
 #include "granjam/util/errors.hpp"
 
 namespace granjam {
 namespace {
 
-constexpr const char* kCheckpointMagic = "granjam pack checkpoint, format 1";
+// Format 2 adds the relaxation method and FIRE's state; format 1 still resumes (as damped
+// relaxation state, with FIRE starting afresh if --relaxation fire is given).
+constexpr const char* kCheckpointMagic = "granjam pack checkpoint, format 2";
+constexpr const char* kCheckpointMagicV1 = "granjam pack checkpoint, format 1";
 
 EngineSettings engine_settings_for(const PackProtocolSettings& s, double first_time_step) {
   EngineSettings e = s.engine;
@@ -49,9 +53,12 @@ void PackProtocolSettings::validate() const {
   if (check_interval < control_interval || check_interval % control_interval != 0)
     throw InputError("--check-interval", fmt::format("must be a multiple of the control interval ({})", control_interval));
   if (max_steps < 1) throw InputError("--max-steps", "must be at least 1");
+  if (relaxation == RelaxationMethod::fire && engine.friction != 0.0)
+    throw InputError("--relaxation", fmt::format("fire needs --mu 0: frictional forces have no energy to minimise (got mu = {})",
+                                                 engine.friction));
 }
 
-std::string PackProtocolSettings::fingerprint() const {
+std::string PackProtocolSettings::fingerprint(bool with_relaxation) const {
   const Material& m = engine.material;
   std::string f = fmt::format(
       "E {:.17g} nu {:.17g} rho {:.17g} mu {:.17g} e {:.17g} alpha {:.17g} gt {:.17g} skin {:.17g} overlap {:.17g} "
@@ -64,6 +71,7 @@ std::string PackProtocolSettings::fingerprint() const {
       criteria.kinetic_tolerance, criteria.pressure_tolerance, criteria.force_bearing_threshold,
       criteria.rattler_min_contacts, control_interval, check_interval, max_steps);
   for (double p : pressures) f += fmt::format(" {:.17g}", p);
+  if (with_relaxation) f += relaxation == RelaxationMethod::fire ? " relaxation fire" : " relaxation damped";
   return f;
 }
 
@@ -103,8 +111,9 @@ void PackProtocol<D>::start_rung() {
   controller_.max_strain_rate =
       PressureController::strain_rate_bound(settings_.inertial_number, target_stress, density, mean_diameter_);
   // Default damping: the inverse inertial time sqrt(p_t / rho) / d of the target pressure.
-  engine_.set_background_damping(
-      settings_.background_damping.value_or(std::sqrt(target_stress / density) / mean_diameter_));
+  rung_damping_ = settings_.background_damping.value_or(std::sqrt(target_stress / density) / mean_diameter_);
+  fire_active_ = false;
+  engine_.set_background_damping(rung_damping_);
   stage_ = PackStage::compression;
   steps_in_rung_ = 0;
   max_inertial_number_ = 0.0;
@@ -118,7 +127,29 @@ void PackProtocol<D>::update_time_step() {
   double edot = 0.0;
   for (int k = 0; k < D; ++k) edot = std::fmax(edot, std::fabs(engine_.box().strain_rate()[k]));
   const double approach = 2.0 * std::sqrt(speed2) + edot * 2.0 * r_max_;
-  engine_.set_time_step(advise_time_step(settings_.engine.material, r_min_, approach, max_overlap(engine_)).time_step);
+  advised_time_step_ = advise_time_step(settings_.engine.material, r_min_, approach, max_overlap(engine_)).time_step;
+  engine_.set_time_step(advised_time_step_);
+}
+
+template <int D>
+void PackProtocol<D>::set_fire_active(bool active) {
+  if (active == fire_active_) return;
+  fire_active_ = active;
+  if (active) fire_.restart();
+  engine_.set_background_damping(active ? 0.0 : rung_damping_);
+}
+
+template <int D>
+void PackProtocol<D>::run_interval() {
+  if (!fire_active_) {
+    engine_.run(settings_.control_interval);
+    return;
+  }
+  for (std::uint64_t k = 0; k < settings_.control_interval; ++k) {
+    engine_.set_time_step(fire_.step_factor * advised_time_step_);
+    engine_.step();
+    fire_.mix(engine_.particles());
+  }
 }
 
 template <int D>
@@ -130,37 +161,28 @@ bool PackProtocol<D>::advance() {
   const double error = controller_.relative_error(pressure);
   const double tolerance = settings_.criteria.pressure_tolerance;
   if (settings_.compression_only) {
-    // Hysteresis (docs/protocol.md, "Compression only"): compress until p >= p_t, then rest
-    // until static; compress again only once the packing, at rest in its box, has settled below
-    // (1 - tol) p_t with its kinetic energy under (tol / 10)^2 of its elastic energy, so that
-    // the pressure's own fluctuation, of order sqrt(KE / U), is a tenth of the tolerance (or
-    // at once below (1 - 10 tol) p_t).
-    // Recompressing on every dip below (1 - tol) p_t made a frictionless packing near jamming
-    // chatter: each short burst of compression fed the vibrations that made the next dip.
-    if (error <= 0.0) {
-      stage_ = PackStage::relaxation;
-    } else if (error >= tolerance && stage_ == PackStage::relaxation &&
-               steps_in_rung_ % settings_.check_interval == 0) {
-      // Far below the target (p < (1 - 10 tol) p_t: unjammed at this volume) no wait is needed.
-      bool settled = error >= 10.0 * tolerance;
-      if (!settled) {
-        const double elastic = elastic_energy(engine_).total();
-        settled = kinetic_energy(engine_.particles()).total() <= 0.01 * tolerance * tolerance * elastic;
-      }
-      if (settled) stage_ = PackStage::compression;
-    }
+    // Hysteresis with a settling gate (protocol/jamming_stage_rule.hpp). Recompressing on every
+    // dip below (1 - tol) p_t made a frictionless packing near jamming chatter: each short burst
+    // of compression fed the vibrations that made the next dip.
+    const bool fire = settings_.relaxation == RelaxationMethod::fire;
+    stage_ = jamming_stage_after(stage_, error, tolerance, steps_in_rung_ % settings_.check_interval == 0, fire, [&] {
+      return settled_for_recompression(kinetic_energy(engine_.particles()).total(), elastic_energy(engine_).total(),
+                                       tolerance);
+    });
     controller_.dead_band = stage_ == PackStage::relaxation ? 1.0 : 0.0;  // at rest whatever p is
   } else if (std::fabs(error) < tolerance) {
     stage_ = PackStage::relaxation;
   }
   const double edot = controller_.strain_rate(pressure);
   engine_.box().set_isotropic_strain_rate(edot);
+  // FIRE only in a box at rest: it relaxes the packing at this volume.
+  set_fire_active(settings_.relaxation == RelaxationMethod::fire && stage_ == PackStage::relaxation && edot == 0.0);
   if (pressure >= 0.5 * target)
     max_inertial_number_ = std::fmax(
         max_inertial_number_, inertial_number(edot, mean_diameter_, settings_.engine.material.density,
                                               bulk_stress<D>(pressure, mean_diameter_)));
   update_time_step();
-  engine_.run(settings_.control_interval);
+  run_interval();
   steps_ += settings_.control_interval;
   steps_in_rung_ += settings_.control_interval;
   // Static only in a box at rest (inside the controller's dead band).
@@ -176,7 +198,7 @@ bool PackProtocol<D>::advance() {
   r.steps = steps_;
   r.simulated_time = engine_.time() - time_at_start_;
   r.max_inertial_number = max_inertial_number_;
-  r.background_damping = engine_.settings().background_damping;
+  r.background_damping = rung_damping_;
   results_.push_back(r);
   ++rung_;
   if (rung_ == settings_.pressures.size()) {
@@ -221,6 +243,8 @@ std::string PackProtocol<D>::checkpoint() const {
   out.put(last_pressure_);
   out.put(gas_max_overlap_);
   out.put_vector(results_);
+  out.put(fire_active_);
+  fire_.save(out);
   return out.bytes();
 }
 
@@ -229,10 +253,12 @@ PackProtocol<D> PackProtocol<D>::resume(const PackProtocolSettings& s, const std
   s.validate();
   try {
     io::BinaryReader in(bytes);
-    if (in.get_string() != kCheckpointMagic) throw InputError("--resume", "not a granjam pack checkpoint");
+    const std::string magic = in.get_string();
+    const bool format1 = magic == kCheckpointMagicV1;
+    if (magic != kCheckpointMagic && !format1) throw InputError("--resume", "not a granjam pack checkpoint");
     const auto dim = in.get<std::int32_t>();
     if (dim != D) throw InputError("--resume", fmt::format("the checkpoint is a {}D packing, not {}D", dim, D));
-    if (in.get_string() != s.fingerprint())
+    if (in.get_string() != s.fingerprint(!format1))
       throw InputError("--resume", "the checkpoint was written with other settings; resume with the same options");
     PackProtocol<D> p(s, Engine<D>::from_state(engine_settings_for(s, 1.0), in));
     in.get(p.stage_);
@@ -244,6 +270,12 @@ PackProtocol<D> PackProtocol<D>::resume(const PackProtocolSettings& s, const std
     in.get(p.last_pressure_);
     in.get(p.gas_max_overlap_);
     in.get_vector(p.results_);
+    bool fire_active = false;
+    FireRelaxation fire;
+    if (!format1) {
+      in.get(fire_active);
+      fire.load(in);
+    }
     if (!in.at_end() || p.rung_ > s.pressures.size()) throw std::runtime_error("trailing or inconsistent data");
     if (p.stage_ != PackStage::done) {
       // The controller's target and bound follow from the rung; the engine kept its damping.
@@ -253,6 +285,8 @@ PackProtocol<D> PackProtocol<D>::resume(const PackProtocolSettings& s, const std
       const double damping = p.engine_.settings().background_damping;
       p.start_rung();
       p.engine_.set_background_damping(damping);
+      p.fire_active_ = fire_active;
+      p.fire_ = fire;
       p.stage_ = stage;
       p.steps_in_rung_ = in_rung;
       p.max_inertial_number_ = max_i;

@@ -11,11 +11,17 @@
 #include <vector>
 
 #include "granjam/dynamics/engine.hpp"
+#include "granjam/dynamics/fire_relaxation.hpp"
+#include "granjam/protocol/pack_protocol_stage.hpp"
 #include "granjam/protocol/pressure_controller.hpp"
 #include "granjam/protocol/static_criteria.hpp"
 #include "granjam/setup/random_gas.hpp"
 
 namespace granjam {
+
+/// How the box at rest relaxes to static equilibrium (docs/protocol.md, "Relaxation"): damped
+/// dynamics (contact and background damping), or FIRE (mu = 0 only; dynamics/fire_relaxation.hpp).
+enum class RelaxationMethod : std::uint8_t { damped = 0, fire = 1 };
 
 struct PackProtocolSettings {
   EngineSettings engine;                ///< material, mu, restitution (time step and damping are set by the protocol)
@@ -27,6 +33,7 @@ struct PackProtocolSettings {
   /// gamma_b [1/s]; default sqrt(p_t / rho) / d, the inverse inertial time at the target.
   std::optional<double> background_damping;
   StaticCriteria criteria;
+  RelaxationMethod relaxation = RelaxationMethod::damped;
   std::uint64_t control_interval = 50;  ///< steps between controller and time-step updates
   std::uint64_t check_interval = 1000;  ///< steps between checks of the static criteria
   std::uint64_t max_steps = 200000000;  ///< cap on all steps after the gas
@@ -34,7 +41,8 @@ struct PackProtocolSettings {
   /// Throws InputError naming the option (pressures, tolerances, intervals).
   void validate() const;
   /// Every setting at full precision: a checkpoint resumes only under identical settings.
-  std::string fingerprint() const;
+  /// Without `with_relaxation`, the fingerprint of format-1 checkpoints, which predate it.
+  std::string fingerprint(bool with_relaxation = true) const;
 };
 
 /// One static packing of the ladder.
@@ -47,7 +55,6 @@ struct RungResult {
   double background_damping = 0.0;
 };
 
-enum class PackStage : std::uint8_t { compression = 0, relaxation = 1, done = 2 };
 
 /// What a progress report shows.
 struct PackProgress {
@@ -91,6 +98,11 @@ class PackProtocol {
   PackProtocol(const PackProtocolSettings& s, Engine<D> engine);
   void start_rung();
   void update_time_step();
+  /// Enters or leaves FIRE's rest phase: background damping off while FIRE runs, the rung's
+  /// otherwise.
+  void set_fire_active(bool active);
+  /// One control interval of steps: velocity Verlet, followed by FIRE's update while it runs.
+  void run_interval();
   double current_target() const { return settings_.pressures[rung_]; }
 
   PackProtocolSettings settings_;
@@ -105,6 +117,10 @@ class PackProtocol {
   double last_pressure_ = 0.0;
   double gas_max_overlap_ = 0.0;
   double r_min_ = 0.0, r_max_ = 0.0, mean_diameter_ = 0.0;
+  double rung_damping_ = 0.0;        ///< gamma_b of this rung
+  double advised_time_step_ = 0.0;   ///< the advisor's dt of this control interval
+  bool fire_active_ = false;
+  FireRelaxation fire_;
   std::vector<RungResult> results_;
 };
 

@@ -54,6 +54,14 @@ PackProtocolSettings validated_pack_settings(const PackOptions& o) {
   s.controller_gain = o.gain;
   s.controller_floor = o.floor;
   s.background_damping = o.background_damping;
+  if (o.relaxation == "auto")
+    s.relaxation = o.mu == 0.0 ? RelaxationMethod::fire : RelaxationMethod::damped;
+  else if (o.relaxation == "fire")
+    s.relaxation = RelaxationMethod::fire;
+  else if (o.relaxation == "damped")
+    s.relaxation = RelaxationMethod::damped;
+  else
+    throw InputError("--relaxation", fmt::format("must be auto, fire or damped (got '{}')", o.relaxation));
   s.criteria = o.criteria;
   s.criteria.rattler_min_contacts = o.rattler_min_contacts.value_or(analysis::default_rattler_min_contacts(o.dim, o.mu));
   s.control_interval = o.control_interval;
@@ -100,7 +108,8 @@ io::PackingMetadata pack_metadata(const PackOptions& o, const PackProtocolSettin
   md.strings = {{"granjam_version", GRANJAM_VERSION},
                 {"source", "granjam pack"},
                 {"protocol", o.jamming ? "jamming" : "pressure"},
-                {"pressure_controller", "contact Love-Weber pressure (kinetic part excluded)"}};
+                {"pressure_controller", "contact Love-Weber pressure (kinetic part excluded)"},
+                {"relaxation", s.relaxation == RelaxationMethod::fire ? "fire" : "damped"}};
   return md;
 }
 

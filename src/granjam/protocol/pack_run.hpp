@@ -40,6 +40,8 @@ struct PackOptions {
   double gain = 1.0;
   double floor = 0.1;
   std::optional<double> background_damping;
+  /// "auto" (FIRE at mu = 0, damped otherwise), "fire" or "damped" (docs/protocol.md, "Relaxation").
+  std::string relaxation = "auto";
   StaticCriteria criteria;
   std::optional<int> rattler_min_contacts;
   std::uint64_t control_interval = 50;
