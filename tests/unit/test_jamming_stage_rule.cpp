@@ -19,8 +19,8 @@ struct SettledProbe {
   }
 };
 
-PackStage after(PackStage stage, double error, bool at_check, SettledProbe& probe, bool wait_always = false) {
-  return jamming_stage_after(stage, error, kTol, at_check, wait_always, [&] { return probe(); });
+PackStage after(PackStage stage, double error, bool at_check, SettledProbe& probe) {
+  return jamming_stage_after(stage, error, kTol, at_check, [&] { return probe(); });
 }
 
 TEST(jamming_stage_rule, compression_runs_until_the_target_itself_then_rests) {
@@ -56,18 +56,6 @@ TEST(jamming_stage_rule, far_below_the_target_recompresses_without_waiting) {
   EXPECT_EQ(after(PackStage::relaxation, 0.5, true, vibrating), PackStage::compression);
   EXPECT_EQ(vibrating.calls, 0);
   EXPECT_EQ(after(PackStage::relaxation, 0.5, false, vibrating), PackStage::relaxation);  // only at a check
-}
-
-TEST(jamming_stage_rule, fire_waits_for_its_minimum_unless_below_half_the_target) {
-  SettledProbe minimising{false};
-  EXPECT_EQ(after(PackStage::relaxation, 0.2, true, minimising, true), PackStage::relaxation);
-  EXPECT_EQ(after(PackStage::relaxation, 0.499, true, minimising, true), PackStage::relaxation);
-  EXPECT_EQ(minimising.calls, 2);
-  EXPECT_EQ(after(PackStage::relaxation, 0.5, true, minimising, true), PackStage::compression);
-  EXPECT_EQ(minimising.calls, 2);
-  SettledProbe minimised{true};
-  EXPECT_EQ(after(PackStage::relaxation, 0.2, true, minimised, true), PackStage::compression);
-  EXPECT_EQ(after(PackStage::compression, -0.1, true, minimised, true), PackStage::relaxation);
 }
 
 TEST(jamming_stage_rule, settling_bound_is_a_hundredth_of_the_tolerance_squared) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <fmt/format.h>
 
@@ -70,6 +71,7 @@ void Engine<D>::set_time_step(double dt) {
 template <int D>
 void Engine<D>::refresh() {
   for (auto& x : particles_.position) x = box_.wrap(x);
+  displacement_bound_ = std::numeric_limits<double>::infinity();  // the caller may have moved grains
   if (list_needs_rebuild()) rebuild_neighbors();
   compute_forces(0.0, 0.0);
 }
@@ -83,8 +85,16 @@ void Engine<D>::rebuild_and_refresh() {
 
 template <int D>
 bool Engine<D>::list_needs_rebuild() const {
+  // The skip is exact: the bound is at least d_max, so a skipped check would have said no.
+  const double margin = neighbors_.rebuild_margin(box_);
+  if (box_.lengths() == bound_lengths_ && 2.0 * displacement_bound_ < margin) return false;
   try {
-    return neighbors_.needs_rebuild(particles_.position, box_, rebuild_check_split_);
+    if (particles_.position.size() != neighbors_.particle_count() || !(margin > 0.0)) return true;
+    const double d_max = neighbors_.max_displacement(particles_.position, box_, rebuild_check_split_);
+    if (2.0 * d_max > margin) return true;
+    displacement_bound_ = d_max;
+    bound_lengths_ = box_.lengths();
+    return false;
   } catch (const BlowUpError& e) {  // the list does not know the step
     throw BlowUpError(fmt::format("blow-up at step {}: {}; reduce --time-step (now {:.3g} s)", step_, e.what(),
                                   settings_.time_step));
@@ -153,6 +163,8 @@ void Engine<D>::rebuild_neighbors() {
                                particles_.mass.data());
   views_valid_ = false;
   ++neighbor_builds_;
+  displacement_bound_ = 0.0;
+  bound_lengths_ = box_.lengths();
 }
 
 template <int D>
@@ -270,19 +282,35 @@ void Engine<D>::kick_and_drift(double dt) {
   const Vec<D> stretch = box_.deformation_factors(dt);
   bool deforming = false;
   for (int k = 0; k < D; ++k) deforming = deforming || stretch[k] != 1.0;
+  const bool outside_change = box_.lengths() != bound_lengths_;  // the box changed by another hand
   if (deforming) box_.scale_lengths(stretch);
-#pragma omp parallel if (n > kParallelThreshold)
+  // The largest |v| of the drift, for the displacement bound; the sum of squares only tells
+  // whether every speed is finite (its order does not matter).
+  double max_speed2 = 0.0, sum_speed2 = 0.0;
+#pragma omp parallel reduction(max : max_speed2) reduction(+ : sum_speed2) if (n > kParallelThreshold)
   {
     const BalancedShare share(drift_split_, n);
     for (std::size_t i = share.begin(); i < share.end(); ++i) {
       p.velocity[i] += (half_dt * p.inverse_mass[i]) * p.force[i];
       p.angular_velocity[i] += (half_dt * p.inverse_inertia[i]) * p.torque[i];
+      const double v2 = dot(p.velocity[i], p.velocity[i]);
+      max_speed2 = v2 > max_speed2 ? v2 : max_speed2;
+      sum_speed2 += v2;
       Vec<D> xi = p.position[i] + dt * p.velocity[i];
       if (deforming) xi = hadamard(xi, stretch);  // affine remap: x -> x L(t+dt)/L(t)
       p.position[i] = box_.wrap_after_step(xi);
     }
   }
   drift_split_.update();
+  // Displacement bound: d <- (d + dt |v|) max(1, stretch); a relative 1e-12 covers the rounding
+  // of this update, far below the skin's margin.
+  double growth = 1.0;
+  for (int k = 0; k < D; ++k) growth = std::fmax(growth, stretch[k]);
+  if (outside_change || !std::isfinite(sum_speed2))
+    displacement_bound_ = std::numeric_limits<double>::infinity();
+  else
+    displacement_bound_ = (displacement_bound_ + dt * std::sqrt(max_speed2)) * growth * (1.0 + 1e-12);
+  bound_lengths_ = box_.lengths();
 }
 
 template <int D>
@@ -379,6 +407,7 @@ void Engine<D>::restore_dynamics(io::BinaryReader& in) {
   in.get(time_);
   in.get(step_);
   in.get(neighbor_builds_);
+  displacement_bound_ = std::numeric_limits<double>::infinity();  // the first check is exact
 }
 
 template <int D>

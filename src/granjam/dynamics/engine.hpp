@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -113,14 +114,16 @@ class Engine {
 
  private:
   void rebuild_neighbors();
-  /// VerletList::needs_rebuild, with the step named in a blow-up.
+  /// VerletList::needs_rebuild, with the step named in a blow-up; skipped while the displacement
+  /// bound shows that no grain can have moved far enough (the same answer, without the pass).
   bool list_needs_rebuild() const;
   /// Forces, torques and slots at the current state. The tangential springs advance by
   /// v_s * history_dt: the time step inside step(), 0 for an evaluation where no time passed
   /// (construction, refresh()), so that re-evaluating a state never adds slip. A non-zero
   /// `half_kick` then applies velocity Verlet's second half kick with the new forces.
   void compute_forces(double history_dt, double half_kick);
-  /// First half kick and drift (with the affine remap and the periodic wrap) in one pass.
+  /// First half kick and drift (with the affine remap and the periodic wrap) in one pass; then
+  /// the displacement bound.
   void kick_and_drift(double dt);
   /// The first part of a saved state: box and grains.
   static void read_grains(io::BinaryReader& in, PeriodicBox<D>& box, Particles<D>& p);
@@ -143,6 +146,12 @@ class Engine {
   /// they move work between threads, never the results.
   BalancedSplit force_split_, gather_split_, drift_split_;
   mutable BalancedSplit rebuild_check_split_;
+  /// An upper bound on every grain's displacement since the list's build, relative to the affine
+  /// flow: the last exact d_max plus dt max|v| of each drift since, times the box's stretch
+  /// where it grows; +inf when unknown (after refresh(), a restore, an outside change of the box).
+  mutable double displacement_bound_ = std::numeric_limits<double>::infinity();
+  /// The box lengths after the last drift, to notice outside changes of the box.
+  mutable Vec<D> bound_lengths_{};
   double time_ = 0.0;
   std::uint64_t step_ = 0;
   std::uint64_t neighbor_builds_ = 0;

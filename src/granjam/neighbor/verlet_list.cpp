@@ -163,8 +163,20 @@ template <int D>
 bool VerletList<D>::needs_rebuild(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box,
                                   BalancedSplit& split) const {
   if (!built_ || position.size() != reference_reduced_.size()) return true;
+  return 2.0 * max_displacement(position, box, split) > rebuild_margin(box);
+}
+
+template <int D>
+double VerletList<D>::rebuild_margin(const PeriodicBox<D>& box) const {
+  if (!built_) return -1.0;
   double stretch = 1e300;
   for (int k = 0; k < D; ++k) stretch = std::fmin(stretch, box.lengths()[k] / reference_lengths_[k]);
+  return stretch * cutoff_ - contact_range_;
+}
+
+template <int D>
+double VerletList<D>::max_displacement(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box,
+                                       BalancedSplit& split) const {
   double max_disp2 = 0.0;
   // The sum only tells whether every displacement is finite (a NaN or inf propagates into it; a
   // sum of finite squares below L^2 cannot overflow), so its order does not matter; unlike a
@@ -183,7 +195,7 @@ bool VerletList<D>::needs_rebuild(const std::vector<Vec<D>>& position, const Per
   }
   split.update();
   if (!std::isfinite(sum_disp2)) throw BlowUpError("a grain position became non-finite (NaN or inf)");
-  return stretch * cutoff_ - 2.0 * std::sqrt(max_disp2) < contact_range_;
+  return std::sqrt(max_disp2);
 }
 
 template <int D>

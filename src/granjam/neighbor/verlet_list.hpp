@@ -32,6 +32,12 @@ class VerletList {
     BalancedSplit equal;
     return needs_rebuild(position, box, equal);
   }
+  /// The room the grains have: lambda (2 R_max + skin) - 2 R_max; the list needs a rebuild when
+  /// 2 d_max reaches it. Negative (no room) before the first build.
+  double rebuild_margin(const PeriodicBox<D>& box) const;
+  /// d_max, the largest displacement since the build relative to the affine flow. Throws
+  /// BlowUpError on non-finite positions.
+  double max_displacement(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box, BalancedSplit& split) const;
 
   std::size_t pair_count() const { return pair_j_.size(); }
   std::size_t particle_count() const { return row_offset_.empty() ? 0 : row_offset_.size() - 1; }

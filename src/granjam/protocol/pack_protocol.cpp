@@ -164,8 +164,7 @@ bool PackProtocol<D>::advance() {
     // Hysteresis with a settling gate (protocol/jamming_stage_rule.hpp). Recompressing on every
     // dip below (1 - tol) p_t made a frictionless packing near jamming chatter: each short burst
     // of compression fed the vibrations that made the next dip.
-    const bool fire = settings_.relaxation == RelaxationMethod::fire;
-    stage_ = jamming_stage_after(stage_, error, tolerance, steps_in_rung_ % settings_.check_interval == 0, fire, [&] {
+    stage_ = jamming_stage_after(stage_, error, tolerance, steps_in_rung_ % settings_.check_interval == 0, [&] {
       return settled_for_recompression(kinetic_energy(engine_.particles()).total(), elastic_energy(engine_).total(),
                                        tolerance);
     });
