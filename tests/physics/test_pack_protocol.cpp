@@ -16,6 +16,7 @@
 #include "granjam/analysis/contact_network.hpp"
 #include "granjam/contact/hertz_mindlin.hpp"
 #include "granjam/contact/restitution_map.hpp"
+#include "granjam/io/binary_stream.hpp"
 #include "granjam/io/packing_file.hpp"
 #include "granjam/protocol/frictionless_gas.hpp"
 #include "granjam/protocol/pack_protocol.hpp"
@@ -283,6 +284,37 @@ TYPED_TEST(pack_protocol, resumed_checkpoint_ends_with_the_same_bits) {
   EXPECT_EQ(std::memcmp(a.angular_velocity.data(), b.angular_velocity.data(), a.size() * sizeof(Angular<D>)), 0);
   EXPECT_EQ(whole.engine().box().lengths(), resumed.engine().box().lengths());
   EXPECT_EQ(whole.last_result().state.z, resumed.last_result().state.z);
+}
+
+// A checkpoint of format 1 (before --relaxation and FIRE's state) still resumes: made here from a
+// format-2 checkpoint by the format-1 layout (magic, fingerprint without the relaxation setting,
+// no FIRE fields at the end). Under damped relaxation FIRE's state is never used, so the run
+// must end with the bits of an uninterrupted one.
+TEST(pack_protocol_resume, format_1_checkpoint_resumes_with_the_same_bits) {
+  const PackProtocolSettings s = settings<3>(0.5, 1e-5);
+  const GasState<3> gas = small_gas<3>(200, 4);
+  const PackProtocol<3> whole = run_to_end(PackProtocol<3>(s, gas));
+  PackProtocol<3> first(s, gas);
+  for (int k = 0; k < 100; ++k) first.advance();
+  ASSERT_FALSE(first.finished());
+  const std::string v2 = first.checkpoint();
+  const std::string magic2 = "granjam pack checkpoint, format 2";
+  const std::size_t header = 8 + magic2.size() + 4 + 8 + s.fingerprint().size();
+  ASSERT_EQ(v2.substr(8, magic2.size()), magic2);
+  constexpr std::size_t kFireFields = 1 + 4 * 8;  // active flag, alpha, step factor, two counters
+  io::BinaryWriter v1;
+  v1.put_string("granjam pack checkpoint, format 1");
+  v1.put<std::int32_t>(3);
+  v1.put_string(s.fingerprint(false));
+  const std::string bytes = v1.bytes() + v2.substr(header, v2.size() - header - kFireFields);
+  const PackProtocol<3> resumed = run_to_end(PackProtocol<3>::resume(s, bytes));
+  ASSERT_EQ(resumed.steps(), whole.steps());
+  const auto& a = whole.engine().particles();
+  const auto& b = resumed.engine().particles();
+  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), a.size() * sizeof(Vec<3>)), 0);
+  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), a.size() * sizeof(Vec<3>)), 0);
+  // The format-2 reader must not take the format-1 bytes for its own, nor the reverse.
+  EXPECT_THROW((void)PackProtocol<3>::resume(s, v2.substr(0, v2.size() - kFireFields)), InputError);
 }
 
 TEST(pack_protocol_resume, other_settings_or_damaged_bytes_are_rejected) {
