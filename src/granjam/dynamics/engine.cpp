@@ -215,6 +215,9 @@ void Engine<D>::compute_forces(double history_dt, double half_kick) {
   const std::size_t n = particles_.size();
   const std::size_t n_walls = walls_.size();
   const double gamma_b = settings_.background_damping;
+  // At mu = 0 every n x F_t is exactly (+-)0, and adding it to a torque that starts at +0 keeps
+  // +0: skipping the torque rows gives the same bits without reading them.
+  const bool pair_torques = settings_.friction != 0.0;
   bool wall_runaway = false;
 #pragma omp parallel reduction(|| : wall_runaway) if (n > kParallelThreshold)
   {
@@ -225,12 +228,14 @@ void Engine<D>::compute_forces(double history_dt, double half_kick) {
       for (std::size_t q = neighbors_.incident_begin(p); q < neighbors_.incident_end(p); ++q) {
         const std::int64_t code = neighbors_.incident(q);
         const std::size_t s = static_cast<std::size_t>(code >= 0 ? code : ~code);
-        // (M8): torque (R_p - delta/2) n x F_t on either grain of the pair.
-        const double arm = radius[p] - 0.5 * contacts_.overlap[s];
         // +F on the first grain, -F on the second; a multiplication by -1 is exact, so this is
         // the subtraction's bits without the unpredictable branch.
         force += (code >= 0 ? 1.0 : -1.0) * contacts_.force_on_first(s);
-        torque += arm * contacts_.normal_cross_tangential_of(s);
+        if (pair_torques) {
+          // (M8): torque (R_p - delta/2) n x F_t on either grain of the pair.
+          const double arm = radius[p] - 0.5 * contacts_.overlap[s];
+          torque += arm * contacts_.normal_cross_tangential_of(s);
+        }
       }
       for (std::size_t wi = 0; wi < n_walls; ++wi) {
         const Wall& wall = walls_[wi];
