@@ -72,6 +72,20 @@ io::Packing<D> through_file(const Engine<D>& e) {
   return io::read_packing<D>(path);
 }
 
+/// A resumed run against an uninterrupted one: the same steps and, bit for bit, the same grains.
+template <int D>
+void expect_same_bits(const PackProtocol<D>& whole, const PackProtocol<D>& resumed) {
+  ASSERT_EQ(resumed.steps(), whole.steps());
+  const auto& a = whole.engine().particles();
+  const auto& b = resumed.engine().particles();
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), a.size() * sizeof(Vec<D>)), 0);
+  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), a.size() * sizeof(Vec<D>)), 0);
+  EXPECT_EQ(std::memcmp(a.angular_velocity.data(), b.angular_velocity.data(), a.size() * sizeof(Angular<D>)), 0);
+  EXPECT_EQ(whole.engine().box().lengths(), resumed.engine().box().lengths());
+  EXPECT_EQ(whole.engine().time_step(), resumed.engine().time_step());
+}
+
 template <typename T>
 class pack_protocol : public ::testing::Test {};
 TYPED_TEST_SUITE(pack_protocol, testing_support::Dimensions, testing_support::DimensionName);
@@ -255,12 +269,7 @@ TYPED_TEST(pack_protocol, resume_inside_a_fire_relaxation_ends_with_the_same_bit
   ASSERT_EQ(first.progress().stage, PackStage::relaxation);
   const PackProtocol<D> resumed = run_to_end(PackProtocol<D>::resume(s, first.checkpoint()));
 
-  ASSERT_EQ(resumed.steps(), whole.steps());
-  const auto& a = whole.engine().particles();
-  const auto& b = resumed.engine().particles();
-  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), a.size() * sizeof(Vec<D>)), 0);
-  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), a.size() * sizeof(Vec<D>)), 0);
-  EXPECT_EQ(whole.engine().time_step(), resumed.engine().time_step());
+  expect_same_bits(whole, resumed);
 }
 
 TYPED_TEST(pack_protocol, resumed_checkpoint_ends_with_the_same_bits) {
@@ -275,14 +284,7 @@ TYPED_TEST(pack_protocol, resumed_checkpoint_ends_with_the_same_bits) {
   const std::string bytes = first.checkpoint();
   const PackProtocol<D> resumed = run_to_end(PackProtocol<D>::resume(s, bytes));
 
-  ASSERT_EQ(resumed.steps(), whole.steps());
-  const auto& a = whole.engine().particles();
-  const auto& b = resumed.engine().particles();
-  ASSERT_EQ(a.size(), b.size());
-  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), a.size() * sizeof(Vec<D>)), 0);
-  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), a.size() * sizeof(Vec<D>)), 0);
-  EXPECT_EQ(std::memcmp(a.angular_velocity.data(), b.angular_velocity.data(), a.size() * sizeof(Angular<D>)), 0);
-  EXPECT_EQ(whole.engine().box().lengths(), resumed.engine().box().lengths());
+  expect_same_bits(whole, resumed);
   EXPECT_EQ(whole.last_result().state.z, resumed.last_result().state.z);
 }
 
@@ -308,11 +310,7 @@ TEST(pack_protocol_resume, format_1_checkpoint_resumes_with_the_same_bits) {
   v1.put_string(s.fingerprint(false));
   const std::string bytes = v1.bytes() + v2.substr(header, v2.size() - header - kFireFields);
   const PackProtocol<3> resumed = run_to_end(PackProtocol<3>::resume(s, bytes));
-  ASSERT_EQ(resumed.steps(), whole.steps());
-  const auto& a = whole.engine().particles();
-  const auto& b = resumed.engine().particles();
-  EXPECT_EQ(std::memcmp(a.position.data(), b.position.data(), a.size() * sizeof(Vec<3>)), 0);
-  EXPECT_EQ(std::memcmp(a.velocity.data(), b.velocity.data(), a.size() * sizeof(Vec<3>)), 0);
+  expect_same_bits(whole, resumed);
   // The format-2 reader must not take the format-1 bytes for its own, nor the reverse.
   EXPECT_THROW((void)PackProtocol<3>::resume(s, v2.substr(0, v2.size() - kFireFields)), InputError);
 }
