@@ -86,12 +86,10 @@ void Engine<D>::rebuild_and_refresh() {
 template <int D>
 bool Engine<D>::list_needs_rebuild() const {
   // The skip is exact: the bound is at least d_max, so a skipped check would have said no.
-  const double margin = neighbors_.rebuild_margin(box_);
-  if (box_.lengths() == bound_lengths_ && 2.0 * displacement_bound_ < margin) return false;
+  if (box_.lengths() == bound_lengths_ && 2.0 * displacement_bound_ < neighbors_.rebuild_margin(box_)) return false;
   try {
-    if (particles_.position.size() != neighbors_.particle_count() || !(margin > 0.0)) return true;
-    const double d_max = neighbors_.max_displacement(particles_.position, box_, rebuild_check_split_);
-    if (2.0 * d_max > margin) return true;
+    double d_max = 0.0;
+    if (neighbors_.needs_rebuild(particles_.position, box_, rebuild_check_split_, &d_max)) return true;
     displacement_bound_ = d_max;
     bound_lengths_ = box_.lengths();
     return false;

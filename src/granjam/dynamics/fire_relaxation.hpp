@@ -42,7 +42,7 @@ struct FireRelaxation {
   double alpha = kAlphaStart;
   double step_factor = 1.0;      ///< s: this step's dt over the advisor's
   std::int64_t downhill_steps = 0;  ///< steps with P > 0 since the last reset
-  std::uint64_t resets = 0;      ///< steps with P <= 0 (velocities zeroed), for reports
+  std::uint64_t resets = 0;      ///< steps with P <= 0 (velocities zeroed) since construction; the tests read it
 
   /// Back to the start values (the stage begins again).
   void restart() {

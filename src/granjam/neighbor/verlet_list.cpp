@@ -161,9 +161,11 @@ void VerletList<D>::build_incidence() {
 
 template <int D>
 bool VerletList<D>::needs_rebuild(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box,
-                                  BalancedSplit& split) const {
+                                  BalancedSplit& split, double* d_max) const {
   if (!built_ || position.size() != reference_reduced_.size()) return true;
-  return 2.0 * max_displacement(position, box, split) > rebuild_margin(box);
+  const double d = max_displacement(position, box, split);
+  if (d_max != nullptr) *d_max = d;
+  return 2.0 * d > rebuild_margin(box);
 }
 
 template <int D>

@@ -26,18 +26,17 @@ class VerletList {
   /// True when the list may miss a touching pair: with lambda the smallest box stretch since
   /// the build and d_max the largest grain displacement relative to the affine flow,
   /// lambda (2 R_max + skin) - 2 d_max < 2 R_max. Throws BlowUpError on non-finite positions.
-  /// `split` shares the loop between threads (util/balanced_split.hpp).
-  bool needs_rebuild(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box, BalancedSplit& split) const;
+  /// `split` shares the loop between threads (util/balanced_split.hpp). `d_max`, if given,
+  /// receives d_max when the pass over the grains ran.
+  bool needs_rebuild(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box, BalancedSplit& split,
+                     double* d_max = nullptr) const;
   bool needs_rebuild(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box) const {
     BalancedSplit equal;
     return needs_rebuild(position, box, equal);
   }
   /// The room the grains have: lambda (2 R_max + skin) - 2 R_max; the list needs a rebuild when
-  /// 2 d_max reaches it. Negative (no room) before the first build.
+  /// 2 d_max exceeds it. Negative (no room) before the first build.
   double rebuild_margin(const PeriodicBox<D>& box) const;
-  /// d_max, the largest displacement since the build relative to the affine flow. Throws
-  /// BlowUpError on non-finite positions.
-  double max_displacement(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box, BalancedSplit& split) const;
 
   std::size_t pair_count() const { return pair_j_.size(); }
   std::size_t particle_count() const { return row_offset_.empty() ? 0 : row_offset_.size() - 1; }
@@ -64,6 +63,9 @@ class VerletList {
   void restore_state(io::BinaryReader& in, std::size_t n);
 
  private:
+  /// d_max, the largest displacement since the build relative to the affine flow. Throws
+  /// BlowUpError on non-finite positions.
+  double max_displacement(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box, BalancedSplit& split) const;
   void build_incidence();
 
   std::vector<std::size_t> row_offset_;
