@@ -137,25 +137,23 @@ VerletList<D> build_and_check(const Cloud<D>& c, double skin) {
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t s = list.row_begin(i); s < list.row_begin(i + 1); ++s) EXPECT_EQ(list.first(s), static_cast<int>(i));
 
+  // Every slot once as a row entry of its first grain (above) and once in the second-slot list of
+  // its second grain, in increasing order and before that grain's own row (the gather's order).
   std::vector<int> seen_first(list.pair_count(), 0), seen_second(list.pair_count(), 0);
   for (std::size_t p = 0; p < n; ++p) {
+    for (std::size_t s = list.row_begin(p); s < list.row_begin(p + 1); ++s) ++seen_first[s];
     std::int64_t previous_slot = -1;
-    for (std::size_t q = list.incident_begin(p); q < list.incident_end(p); ++q) {
-      const std::int64_t code = list.incident(q);
-      const std::int64_t s = code >= 0 ? code : ~code;
-      if (static_cast<std::size_t>(s) >= list.pair_count()) {
+    for (std::size_t q = list.seconds_begin(p); q < list.seconds_end(p); ++q) {
+      const std::size_t s = list.second_slot(q);
+      if (s >= list.pair_count()) {
         ADD_FAILURE() << "grain " << p << " lists slot " << s << " beyond the " << list.pair_count() << " slots";
         return list;
       }
-      EXPECT_GT(s, previous_slot) << "incident slots of grain " << p << " not in increasing order";
-      previous_slot = s;
-      if (code >= 0) {
-        EXPECT_EQ(list.first(static_cast<std::size_t>(s)), static_cast<int>(p));
-        ++seen_first[static_cast<std::size_t>(s)];
-      } else {
-        EXPECT_EQ(list.second(static_cast<std::size_t>(s)), static_cast<int>(p));
-        ++seen_second[static_cast<std::size_t>(s)];
-      }
+      EXPECT_GT(static_cast<std::int64_t>(s), previous_slot) << "second slots of grain " << p << " not in increasing order";
+      EXPECT_LT(s, list.row_begin(p)) << "a second slot of grain " << p << " after its own row";
+      previous_slot = static_cast<std::int64_t>(s);
+      EXPECT_EQ(list.second(s), static_cast<int>(p));
+      ++seen_second[s];
     }
   }
   for (std::size_t s = 0; s < list.pair_count(); ++s) {

@@ -223,17 +223,18 @@ void Engine<D>::compute_forces(double history_dt, double half_kick) {
     for (std::size_t p = share.begin(); p < share.end(); ++p) {
       Vec<D> force{};
       Angular<D> torque{};
-      for (std::size_t q = neighbors_.incident_begin(p); q < neighbors_.incident_end(p); ++q) {
-        const std::int64_t code = neighbors_.incident(q);
-        const std::size_t s = static_cast<std::size_t>(code >= 0 ? code : ~code);
-        // +F on the first grain, -F on the second; a multiplication by -1 is exact, so this is
-        // the subtraction's bits without the unpredictable branch.
-        force += (code >= 0 ? 1.0 : -1.0) * contacts_.force_on_first(s);
-        if (pair_torques) {
-          // (M8): torque (R_p - delta/2) n x F_t on either grain of the pair.
-          const double arm = radius[p] - 0.5 * contacts_.overlap[s];
-          torque += arm * contacts_.normal_cross_tangential_of(s);
-        }
+      // Grain p's slots in increasing slot order, a fixed order: those where it is the second
+      // grain (pairs (a, p), a < p: rows before p's), then its own row, contiguous. -F on the
+      // second grain, +F on the first.
+      for (std::size_t q = neighbors_.seconds_begin(p); q < neighbors_.seconds_end(p); ++q) {
+        const std::size_t s = neighbors_.second_slot(q);
+        force -= contacts_.force_on_first(s);
+        if (pair_torques) torque += (radius[p] - 0.5 * contacts_.overlap[s]) * contacts_.normal_cross_tangential_of(s);
+      }
+      for (std::size_t s = neighbors_.row_begin(p); s < neighbors_.row_begin(p + 1); ++s) {
+        force += contacts_.force_on_first(s);
+        // (M8): torque (R_p - delta/2) n x F_t on either grain of the pair.
+        if (pair_torques) torque += (radius[p] - 0.5 * contacts_.overlap[s]) * contacts_.normal_cross_tangential_of(s);
       }
       for (std::size_t wi = 0; wi < n_walls; ++wi) {
         const Wall& wall = walls_[wi];

@@ -130,7 +130,7 @@ void VerletList<D>::build(const std::vector<Vec<D>>& position, const std::vector
     std::sort(pair_j_.begin() + static_cast<std::ptrdiff_t>(row_offset_[i]),
               pair_j_.begin() + static_cast<std::ptrdiff_t>(row_offset_[i + 1]));
   }
-  build_incidence();
+  build_second_slots();
 
   reference_lengths_ = box.lengths();
   reference_reduced_.resize(n);
@@ -140,23 +140,17 @@ void VerletList<D>::build(const std::vector<Vec<D>>& position, const std::vector
 }
 
 template <int D>
-void VerletList<D>::build_incidence() {
+void VerletList<D>::build_second_slots() {
   const std::size_t n = particle_count();
   if (pair_j_.size() >= (std::size_t{1} << 31))
     throw InputError("--n", "more than 2^31 neighbour pairs: the system is too large for one process");
-  incident_offset_.assign(n + 1, 0);
-  for (std::size_t s = 0; s < pair_j_.size(); ++s) {
-    ++incident_offset_[pair_i_[s] + 1];
-    ++incident_offset_[pair_j_[s] + 1];
-  }
-  for (std::size_t p = 0; p < n; ++p) incident_offset_[p + 1] += incident_offset_[p];
-  incident_.resize(incident_offset_[n]);
-  std::vector<std::size_t> fill(incident_offset_.begin(), incident_offset_.end() - 1);
+  second_offset_.assign(n + 1, 0);
+  for (std::size_t s = 0; s < pair_j_.size(); ++s) ++second_offset_[pair_j_[s] + 1];
+  for (std::size_t p = 0; p < n; ++p) second_offset_[p + 1] += second_offset_[p];
+  second_slot_.resize(second_offset_[n]);
+  std::vector<std::size_t> fill(second_offset_.begin(), second_offset_.end() - 1);
   // Slots in increasing order, so every grain's list is sorted by slot: a fixed gather order.
-  for (std::size_t s = 0; s < pair_j_.size(); ++s) {
-    incident_[fill[pair_i_[s]]++] = static_cast<std::int32_t>(s);
-    incident_[fill[pair_j_[s]]++] = ~static_cast<std::int32_t>(s);
-  }
+  for (std::size_t s = 0; s < pair_j_.size(); ++s) second_slot_[fill[pair_j_[s]]++] = static_cast<std::int32_t>(s);
 }
 
 template <int D>
@@ -215,7 +209,7 @@ std::vector<std::pair<int, int>> all_pairs_within(const std::vector<Vec<D>>& pos
 template <int D>
 std::size_t VerletList<D>::memory_bytes() const {
   return capacity_bytes(row_offset_) + capacity_bytes(pair_i_) + capacity_bytes(pair_j_) +
-         capacity_bytes(incident_offset_) + capacity_bytes(incident_) + capacity_bytes(reference_reduced_);
+         capacity_bytes(second_offset_) + capacity_bytes(second_slot_) + capacity_bytes(reference_reduced_);
 }
 
 template <int D>
@@ -247,7 +241,7 @@ void VerletList<D>::restore_state(io::BinaryReader& in, std::size_t n) {
     if (pair_i_[s] < 0 || pair_j_[s] < 0 || static_cast<std::size_t>(pair_i_[s]) >= n ||
         static_cast<std::size_t>(pair_j_[s]) >= n)
       throw std::runtime_error("neighbour list refers to a grain out of range");
-  build_incidence();
+  build_second_slots();
 }
 
 template class VerletList<2>;

@@ -47,10 +47,12 @@ class VerletList {
   /// Slots of row i (pairs (i, j) with j > i): [row_begin(i), row_begin(i + 1)).
   std::size_t row_begin(std::size_t i) const { return row_offset_[i]; }
 
-  /// Slots touching grain p in increasing slot order, encoded as s (p is first) or ~s (second).
-  std::size_t incident_begin(std::size_t p) const { return incident_offset_[p]; }
-  std::size_t incident_end(std::size_t p) const { return incident_offset_[p + 1]; }
-  std::int64_t incident(std::size_t k) const { return incident_[k]; }
+  /// Slots where grain p is the second grain, pairs (a, p) with a < p, in increasing slot order:
+  /// second_slot(k) for k in [seconds_begin(p), seconds_end(p)). All of them come before row p,
+  /// so these and then row p's slots are every slot of p in increasing order (the gather's order).
+  std::size_t seconds_begin(std::size_t p) const { return second_offset_[p]; }
+  std::size_t seconds_end(std::size_t p) const { return second_offset_[p + 1]; }
+  std::size_t second_slot(std::size_t k) const { return static_cast<std::size_t>(second_slot_[k]); }
 
   double cutoff() const { return cutoff_; }
   /// Bytes held by the list's arrays (capacities).
@@ -66,12 +68,12 @@ class VerletList {
   /// d_max, the largest displacement since the build relative to the affine flow. Throws
   /// BlowUpError on non-finite positions.
   double max_displacement(const std::vector<Vec<D>>& position, const PeriodicBox<D>& box, BalancedSplit& split) const;
-  void build_incidence();
+  void build_second_slots();
 
   std::vector<std::size_t> row_offset_;
   std::vector<int> pair_i_, pair_j_;
-  std::vector<std::size_t> incident_offset_;
-  std::vector<std::int32_t> incident_;  // 32 bits: slot counts stay below 2^31
+  std::vector<std::size_t> second_offset_;
+  std::vector<std::int32_t> second_slot_;  // 32 bits: slot counts stay below 2^31
   std::vector<Vec<D>> reference_reduced_;  // x / L at the build
   Vec<D> reference_lengths_{};
   double cutoff_ = 0.0, contact_range_ = 0.0;
