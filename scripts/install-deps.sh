@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libcli11-dev nlohmann-json3-dev libfmt-dev libtomlplusplus-dev
   libhdf5-dev libgtest-dev libgmock-dev libbenchmark-dev libsqlite3-dev libopenmpi-dev openmpi-bin
-  python3-numpy python3-matplotlib python3-h5py
+  python3-numpy python3-matplotlib python3-h5py python3-scipy
   pybind11-dev python3-pybind11 python3-pytest python3-dev
 )
 missing=()

@@ -4,8 +4,8 @@
 Usage: /usr/bin/python3 scripts/isostatic_forces.py PACK.h5 [--json] [--force]
                                                     [--rattler-min-contacts M]
 
-An independent check of a granjam packing file (docs/file-format.md) that uses numpy and h5py only
-(no granjam code):
+An independent check of a granjam packing file (docs/file-format.md) that uses numpy and h5py, and
+scipy for large packings (no granjam code):
 
 1. Contacts from positions and radii alone: every pair with overlap R_i + R_j - |r_ij| > 0, r_ij the
    minimum-image vector from x_i to x_j. The file's /contacts/pairs list is not used for the
@@ -18,7 +18,10 @@ An independent check of a granjam packing file (docs/file-format.md) that uses n
    when contact c pushes i and j apart with normal force f_c.
 4. Solve A f = 0 together with one equation that fixes the scale,
        sum_c f_c |r_c| = d p V,
-   by least squares (numpy.linalg.lstsq, minimum-norm solution). p is the Love–Weber contact pressure
+   by least squares, the minimum-norm solution: numpy.linalg.lstsq, or for matrices too large to
+   hold dense (--solver sparse, chosen by auto above MAX_MATRIX_ENTRIES, e.g. N = 10,000) scipy's
+   LSQR; the rank and null space then come from the smallest eigenvalues of A A^T (ARPACK,
+   shift-invert) instead of the SVD (sparse_solution below). p is the Love–Weber contact pressure
    tr(sigma)/d with sigma = (1/V) sum_c r (F_n n - F_t) over every contact of the file (the same
    definition as granjam info, (A13) of docs/analysis.md); this single scalar is the only thing taken
    from the file's forces.
@@ -35,7 +38,7 @@ holds whatever the count. If every backbone grain meets the static criterion |ne
 and |f_sim| >= <F_n> sqrt(M'), so null_space_distance <= tol sqrt(N'/M') / s_min with s_min the
 smallest nonzero singular value of A: `null_space_bound`.
 
-Printed (text, or one JSON object with --json): n, backbone_grains (N'), backbone_contacts (M'),
+Printed (text, or one JSON object with --json): solver, n, backbone_grains (N'), backbone_contacts (M'),
 d_n_backbone (d N', the naive isostatic count; d (N' - 1) + 1 is given too), rank_A,
 self_stresses (M' - rank A), condition_A (largest / smallest nonzero singular value of A),
 smallest_singular_values, pressure, relative_l2_difference = |f_ls - f_sim| / |f_sim|,
@@ -164,7 +167,7 @@ def love_weber_pressure(p, V):
     return float(np.einsum("ck,ck->", r, F)) / (p["dim"] * V)
 
 
-def analyse(p, min_contacts):
+def analyse(p, min_contacts, solver="auto"):
     dim, L, x, radius = p["dim"], p["lengths"], p["x"], p["radius"]
     n = len(radius)
     V = float(np.prod(L))
@@ -190,8 +193,6 @@ def analyse(p, min_contacts):
     out["pressure"] = pressure
     if m_b == 0:
         fail("the packing has no backbone (every grain is a rattler)")
-    if dim * n_b * m_b > MAX_MATRIX_ENTRIES:
-        fail(f"the equilibrium matrix would be {dim * n_b} x {m_b}, too large for this dense check")
     if not pressure > 0:
         fail(f"the Love–Weber pressure of the file's forces is {pressure:g}, not positive")
 
@@ -201,11 +202,12 @@ def analyse(p, min_contacts):
     r = minimum_image(x[bj] - x[bi], L)
     length = np.linalg.norm(r, axis=1)
     normal = r / length[:, None]
-    A = np.zeros((dim * n_b, m_b))
+    # A in coordinate form: column c holds -n in the rows of grain i and +n in those of j.
     cols = np.arange(m_b)
-    for k in range(dim):
-        A[dim * index[bi] + k, cols] = -normal[:, k]
-        A[dim * index[bj] + k, cols] = normal[:, k]
+    a_rows = np.concatenate([dim * index[bi] + k for k in range(dim)] + [dim * index[bj] + k for k in range(dim)])
+    a_cols = np.concatenate([cols] * (2 * dim))
+    a_vals = np.concatenate([-normal[:, k] for k in range(dim)] + [normal[:, k] for k in range(dim)])
+    shape = (dim * n_b, m_b)
 
     # Simulated forces of the same pairs (0 where the file has no such contact).
     f_sim = np.array([p["fn"][filed[c]] if c in filed else 0.0 for c in zip(bi.tolist(), bj.tolist())])
@@ -214,39 +216,103 @@ def analyse(p, min_contacts):
     # pressure row is normalised to unit length like the columns of A.
     F0 = dim * pressure * V / length.sum()
     w = 1.0 / np.linalg.norm(length)
-    B = np.vstack([A, w * length[None, :]])
-    b = np.zeros(B.shape[0])
+    b = np.zeros(shape[0] + 1)
     b[-1] = w * length.sum()
-    x_ls, _, rank_B, _ = np.linalg.lstsq(B, b, rcond=None)
-    f_ls = F0 * x_ls
+    if solver == "auto":
+        solver = "dense" if shape[0] * shape[1] <= MAX_MATRIX_ENTRIES else "sparse"
+    if solver == "dense":
+        if shape[0] * shape[1] > MAX_MATRIX_ENTRIES:
+            fail(f"the equilibrium matrix would be {shape[0]} x {shape[1]}, too large for the dense check (--solver sparse)")
+        A = np.zeros(shape)
+        A[a_rows, a_cols] = a_vals
+        sol = dense_solution(A, w * length, b, f_sim)
+        apply_A = lambda f: A @ f
+    else:
+        sol = sparse_solution(a_rows, a_cols, a_vals, shape, w * length, b, f_sim)
+        apply_A = sol.pop("apply_A")
+    f_ls = F0 * sol.pop("x_ls")
+    rank = sol["rank_A"]
 
-    # Rank, condition and null space of A.
+    diff = f_ls - f_sim
+    mean_sim = f_sim.mean()
+    net = np.linalg.norm(apply_A(f_sim).reshape(n_b, dim), axis=1)
+    s_min = sol.pop("s_min")
+    out.update(
+        solver=solver, rank_A=rank, self_stresses=m_b - rank, rank_augmented=sol["rank_augmented"],
+        condition_A=sol["condition_A"], smallest_singular_values=sol["smallest_singular_values"],
+        mean_normal_force=float(mean_sim),
+        relative_l2_difference=float(np.linalg.norm(diff) / np.linalg.norm(f_sim)),
+        max_difference_over_mean=float(np.abs(diff).max() / mean_sim),
+        correlation=float(np.corrcoef(f_ls, f_sim)[0, 1]) if m_b > 1 else None,
+        least_squares_residual=float(np.linalg.norm(apply_A(f_ls)) / (np.linalg.norm(f_ls) or 1.0)),
+        negative_least_squares_forces=int((f_ls < 0).sum()),
+        null_space_distance=sol["null_space_distance"],
+        force_tolerance=p["force_tolerance"],
+        null_space_bound=float(p["force_tolerance"] * math.sqrt(n_b / m_b) / s_min) if s_min else None,
+        sim_force_residual=float(net.max() / mean_sim),
+    )
+    out["zero_modes"] = sol["zero_modes"]
+    return out
+
+
+def dense_solution(A, scale_row, b, f_sim):
+    """numpy.linalg: lstsq for the minimum-norm solution, the SVD for rank and null space."""
+    B = np.vstack([A, scale_row[None, :]])
+    x_ls, _, rank_B, _ = np.linalg.lstsq(B, b, rcond=None)
     _, s, vt = np.linalg.svd(A, full_matrices=True)
     tol = s.max() * max(A.shape) * np.finfo(float).eps
     rank = int((s > tol).sum())
     null = vt[rank:]  # rows: orthonormal basis of the self-stresses
     proj = null.T @ (null @ f_sim)
+    return dict(x_ls=x_ls, rank_A=rank, rank_augmented=int(rank_B), zero_modes=A.shape[0] - rank,
+                condition_A=float(s[0] / s[rank - 1]) if rank else None,
+                smallest_singular_values=[float(v) for v in np.sort(s[:rank])[:3]],
+                s_min=float(s[rank - 1]) if rank else None,
+                null_space_distance=float(np.linalg.norm(f_sim - proj) / np.linalg.norm(f_sim)))
 
-    diff = f_ls - f_sim
-    mean_sim = f_sim.mean()
-    balance = A @ f_sim
-    net = np.linalg.norm(balance.reshape(n_b, dim), axis=1)
-    out.update(
-        rank_A=rank, self_stresses=m_b - rank, rank_augmented=int(rank_B),
-        condition_A=float(s[0] / s[rank - 1]) if rank else None,
-        smallest_singular_values=[float(v) for v in np.sort(s[:rank])[:3]],
-        mean_normal_force=float(mean_sim),
-        relative_l2_difference=float(np.linalg.norm(diff) / np.linalg.norm(f_sim)),
-        max_difference_over_mean=float(np.abs(diff).max() / mean_sim),
-        correlation=float(np.corrcoef(f_ls, f_sim)[0, 1]) if m_b > 1 else None,
-        least_squares_residual=float(np.linalg.norm(A @ f_ls) / (np.linalg.norm(f_ls) or 1.0)),
-        negative_least_squares_forces=int((f_ls < 0).sum()),
-        null_space_distance=float(np.linalg.norm(f_sim - proj) / np.linalg.norm(f_sim)),
-        force_tolerance=p["force_tolerance"],
-        null_space_bound=float(p["force_tolerance"] * math.sqrt(n_b / m_b) / s[rank - 1]) if rank else None,
-        sim_force_residual=float(net.max() / mean_sim),
-    )
-    return out
+
+# Sparse mode: how many of the smallest eigenvalues of A A^T it computes, and the singular value
+# (relative to the largest) below which a mode counts as a zero mode of A^T.
+SPARSE_EIGENVALUES = 16
+SPARSE_ZERO_MODE = 1e-7
+
+
+def sparse_solution(a_rows, a_cols, a_vals, shape, scale_row, b, f_sim):
+    """scipy.sparse, for equilibrium matrices too large to hold dense (N of 10^4 and more):
+
+    - f_ls: LSQR (Paige & Saunders 1982) on [A; scale row] from x = 0, whose iterates stay in the
+      row space, so it converges to the same minimum-norm solution as lstsq;
+    - rank: the zero modes of A^T (floppy modes and the d translations) are the zero eigenvalues of
+      the d N' x d N' matrix K = A A^T; the SPARSE_EIGENVALUES smallest come from ARPACK in
+      shift-invert mode (K + sigma I factorised by SuperLU), and those with sqrt(lambda) below
+      SPARSE_ZERO_MODE s_max count: rank A = d N' - zero modes;
+    - null_space_distance: (I - P) f_sim = A^+ (A f_sim), again the minimum-norm LSQR solution.
+    """
+    try:
+        import scipy.sparse as sp
+        import scipy.sparse.linalg as sla
+    except ImportError as exc:  # pragma: no cover - depends on the interpreter
+        fail(f"the sparse solver needs scipy ({exc}); use /usr/bin/python3 with Debian's python3-scipy")
+    A = sp.csr_matrix((a_vals, (a_rows, a_cols)), shape=shape)
+    B = sp.vstack([A, sp.csr_matrix(scale_row[None, :])]).tocsr()
+    lsqr = dict(atol=1e-14, btol=1e-14, conlim=1e14, iter_lim=50 * shape[1])
+    x_ls = sla.lsqr(B, b, **lsqr)[0]
+    K = (A @ A.T).tocsc()
+    s_max = math.sqrt(float(sla.eigsh(K, k=1, which="LA", return_eigenvectors=False)[0]))
+    k = min(SPARSE_EIGENVALUES, shape[0] - 1)
+    lam = np.sort(sla.eigsh(K, k=k, sigma=-1e-9 * s_max**2, which="LM", return_eigenvectors=False))
+    sing = np.sqrt(np.clip(lam, 0.0, None))
+    zero = int((sing < SPARSE_ZERO_MODE * s_max).sum())
+    if zero == k:
+        fail(f"all {k} smallest eigenvalues of A A^T are zero modes: the backbone is floppy beyond what the sparse check counts")
+    rank = shape[0] - zero
+    nonzero = sing[zero:]
+    g = A @ f_sim
+    perp = sla.lsqr(A, g, **lsqr)[0] if np.any(g) else np.zeros_like(f_sim)
+    return dict(x_ls=x_ls, rank_A=rank, rank_augmented=None, condition_A=float(s_max / nonzero[0]),
+                smallest_singular_values=[float(v) for v in nonzero[:3]], s_min=float(nonzero[0]),
+                null_space_distance=float(np.linalg.norm(perp) / np.linalg.norm(f_sim)),
+                zero_modes=zero, apply_A=lambda f: A @ f)
 
 
 TEXT = [
@@ -256,7 +322,8 @@ TEXT = [
     ("rattlers", "rattlers"), ("rattler fraction", "rattler_fraction"),
     ("backbone grains N'", "backbone_grains"), ("backbone contacts M'", "backbone_contacts"),
     ("d N'", "d_n_backbone"), ("d (N' - 1) + 1", "isostatic_contacts_periodic"), ("z", "z"),
-    ("rank A", "rank_A"), ("self-stresses M' - rank A", "self_stresses"),
+    ("solver", "solver"), ("rank A", "rank_A"), ("self-stresses M' - rank A", "self_stresses"),
+    ("zero modes d N' - rank A", "zero_modes"),
     ("condition of A", "condition_A"), ("smallest singular values", "smallest_singular_values"),
     ("Love-Weber pressure", "pressure"), ("<F_n> (backbone, file)", "mean_normal_force"),
     ("|f_ls - f_sim| / |f_sim|", "relative_l2_difference"),
@@ -274,6 +341,9 @@ def main(argv=None):
     parser.add_argument("packing", help="granjam packing file (HDF5)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--force", action="store_true", help="also analyse packings with mu != 0")
+    parser.add_argument("--solver", choices=("auto", "dense", "sparse"), default="auto",
+                        help="dense (numpy SVD and lstsq), sparse (scipy LSQR and ARPACK) or auto: dense "
+                             "while the matrix has at most %d entries" % MAX_MATRIX_ENTRIES)
     parser.add_argument("--rattler-min-contacts", type=int, default=None,
                         help="rattler rule m (default d + 1)")
     args = parser.parse_args(argv)
@@ -286,7 +356,7 @@ def main(argv=None):
     m = args.rattler_min_contacts if args.rattler_min_contacts is not None else p["dim"] + 1
     if m < 1:
         fail(f"--rattler-min-contacts: must be >= 1 (got {m})")
-    out = analyse(p, m)
+    out = analyse(p, m, args.solver)
     out["file"] = args.packing
     if args.json:
         if out["mu"] is not None and not math.isfinite(out["mu"]):

@@ -101,6 +101,34 @@ for d in 3 2; do
   done
 done
 
+# The sparse solver (scipy's LSQR and ARPACK, used for N of 10^4) against the dense one (LAPACK's
+# SVD and lstsq) on the same packings: two independent computations of the same quantities. The
+# integers must be equal; the floats agreed to about 1e-10 relative when this was written
+# (2026-12-12), and are required to agree to 1e-6.
+if "$python" -c 'import scipy.sparse.linalg' 2>/dev/null; then
+  for d in 3 2; do
+    "$python" "$script" "$tmp/p$d.h5" --json --solver sparse > "$tmp/p${d}_sparse.json"
+    "$python" - "$tmp/p$d.json" "$tmp/p${d}_sparse.json" <<'EOF' || status=1
+import json, math, sys
+dense, sparse = (json.load(open(p)) for p in sys.argv[1:])
+assert dense["solver"] == "dense" and sparse["solver"] == "sparse"
+bad = [k for k in ("rank_A", "self_stresses", "zero_modes", "backbone_contacts") if dense[k] != sparse[k]]
+for k in ("relative_l2_difference", "max_difference_over_mean", "correlation", "condition_A", "null_space_bound"):
+    if not math.isclose(dense[k], sparse[k], rel_tol=1e-6):
+        bad.append(k)
+if not math.isclose(dense["null_space_distance"], sparse["null_space_distance"], rel_tol=1e-6, abs_tol=1e-12):
+    bad.append("null_space_distance")
+print(f"{dense['dim']}D sparse vs dense: rank {sparse['rank_A']} / {dense['rank_A']}, "
+      f"|f_ls - f_sim|/|f_sim| {sparse['relative_l2_difference']:.12g} / {dense['relative_l2_difference']:.12g}")
+for k in bad:
+    print(f"  FAILED: sparse and dense solvers differ in {k}: {sparse[k]} vs {dense[k]}")
+sys.exit(1 if bad else 0)
+EOF
+  done
+else
+  echo "scipy not available for $python: the sparse solver's comparison skipped"
+fi
+
 # Bad input: one line, exit 2 (a missing file; a frictional packing without --force).
 expect_exit_2() {
   local rc=0 err
