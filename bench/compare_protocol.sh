@@ -11,9 +11,16 @@
 # Tsuji alpha 0.3407 = LAMMPS's coefficient for e = 0.5, skin 1e-5 m) and the same compression:
 # Berendsen's rate edot = (Pt - P) / (3 B Pdamp) is granjam's proportional controller with
 # edot_max = Pt / (3 B Pdamp), i.e. an inertial-number bound I = sqrt(rho Pt) d / (3 B Pdamp)
-# = 8.33e-4 at B = 1e8 Pa, Pdamp = 2e-5 s. granjam's stopping rule is stricter: force and
-# torque balance to 1e-4, KE (translation and rotation) < 1e-12, pressure within 1 %.
-# Prints, per seed, wall time, steps, phi and z_all of both, and the medians and wall-time ratio.
+# = 8.33e-4 at B = 1e8 Pa, Pdamp = 2e-5 s. granjam's stopping rule is LAMMPS's and more: KE
+# (translation and rotation) of the non-rattlers < KINETIC_TOLERANCE (default 1e-8, LAMMPS's
+# kefrac; granjam's own default is 1e-12) of the elastic energy, pressure within 1 %, and force
+# and torque balance of every non-rattler to 1e-4, which LAMMPS does not check. LAMMPS counts the
+# translational KE of every grain, rattlers too; so that the claim "at least as static" is checked
+# rather than assumed, LAMMPS's own measure (kerat of protocol.in: translational KE per grain over
+# e_el = 1.2 P V / N delta/d, delta from the mean Hertz force) is computed on granjam's file and
+# must be below 1e-8 too, or the script fails.
+# Prints, per seed, wall time, steps, phi, z_all and kerat of both, granjam's force residual, and
+# the medians and wall-time ratio.
 set -euo pipefail
 seeds=${1:-"777 778 779"}
 threads=${2:-"1 2"}
@@ -36,12 +43,36 @@ for seed in $seeds; do
   for t in $threads; do
     OMP_NUM_THREADS=$t "$granjam" pack --n 2000 --mu 0.3 --phi-init 0.3 --pressure 1e6 --seed "$seed" \
       --youngs-modulus 70e9 --poisson 0.2 --density 2500 --damping-coefficient 0.340740625 --skin 1e-5 \
-      --inertial-number 8.33e-4 --threads "$t" --quiet --json -o "$work/granjam_${seed}_$t.h5" >"$work/granjam_${seed}_$t.json"
+      --inertial-number 8.33e-4 --kinetic-tolerance "${KINETIC_TOLERANCE:-1e-8}" --threads "$t" --quiet --json \
+      -o "$work/granjam_${seed}_$t.h5" >"$work/granjam_${seed}_$t.json"
   done
 done
 "$python" - "$work" "$seeds" "$threads" <<'PY'
-import json, re, statistics, sys
+import json, math, re, statistics, sys
+import h5py, numpy as np
 work, seeds, threads = sys.argv[1], sys.argv[2].split(), sys.argv[3].split()
+
+
+def lammps_kerat(path):
+    """protocol.in's kerat on a granjam packing file: translational KE per grain (every grain)
+    over e_el = 1.2 P V / N * delta / d, delta the Hertz overlap of the mean force
+    Fbar = 3 P V / ((Nc + 1) d), Nc = N z_all / 2 (equal spheres, E* = E / (2 (1 - nu^2)))."""
+    with h5py.File(path, "r") as f:
+        v = f["particles/velocity"][()]
+        radius = f["particles/radius"][()]
+        lengths = f["box/lengths"][()]
+        rho, P = float(f.attrs["density"]), float(f.attrs["pressure"])
+        n_contacts = len(f["contacts/pairs"])
+    n, d = len(radius), 2 * float(radius.mean())
+    volume = float(np.prod(lengths))
+    ke = float(np.sum(0.5 * rho * (4 / 3) * math.pi * radius**3 * np.sum(v * v, axis=1)))
+    e_star, r_star = 70e9 / (2 * (1 - 0.2**2)), d / 4
+    f_bar = 3 * P * volume / ((n_contacts + 1) * d)
+    delta = (abs(f_bar) / (4 / 3 * e_star * math.sqrt(r_star))) ** (2 / 3)
+    e_el = 1.2 * P * volume / n * delta / d
+    return ke / n / (e_el + 1e-300)
+
+
 rows = {"lammps": []}
 for t in threads:
     rows[f"granjam, {t} thread{'s' if t != '1' else ''}"] = []
@@ -51,19 +82,29 @@ for seed in seeds:
     if not done:
         sys.exit(f"compare_protocol: LAMMPS did not finish for seed {seed} (see {work}/lammps_{seed}.log)")
     start, end = map(float, open(f"{work}/lammps_{seed}.time").read().split())
-    rows["lammps"].append((end - start, int(done.group(1)), float(done.group(2)), float(done.group(3))))
+    kerat = re.search(r"PROTOCOL_DONE .* kerat (\S+)", log)
+    rows["lammps"].append((end - start, int(done.group(1)), float(done.group(2)), float(done.group(3)),
+                           float(kerat.group(1)) if kerat else float("nan"), float("nan")))
     for t in threads:
         d = json.load(open(f"{work}/granjam_{seed}_{t}.json"))
         r = d["ladder"][0]
-        rows[f"granjam, {t} thread{'s' if t != '1' else ''}"].append((d["wall_seconds"], d["steps"], r["phi"], r["z_all"]))
-print(f"{'code':<20} {'seed':>6} {'wall s':>8} {'steps':>9} {'phi':>8} {'z_all':>7}")
+        rows[f"granjam, {t} thread{'s' if t != '1' else ''}"].append(
+            (d["wall_seconds"], d["steps"], r["phi"], r["z_all"], lammps_kerat(f"{work}/granjam_{seed}_{t}.h5"),
+             r["force_residual"]))
+print(f"{'code':<20} {'seed':>6} {'wall s':>8} {'steps':>9} {'phi':>8} {'z_all':>7} {'kerat':>9} {'F resid':>9}")
+not_static = []
 for name, rs in rows.items():
-    for seed, (w, s, phi, z) in zip(seeds, rs):
-        print(f"{name:<20} {seed:>6} {w:8.1f} {s:9d} {phi:8.4f} {z:7.3f}")
-med = {name: [statistics.median(c) for c in zip(*rs)] for name, rs in rows.items()}
+    for seed, (w, s, phi, z, kr, fr) in zip(seeds, rs):
+        print(f"{name:<20} {seed:>6} {w:8.1f} {s:9d} {phi:8.4f} {z:7.3f} {kr:9.2g} {fr:9.2g}")
+        if name != "lammps" and not kr < 1e-8:
+            not_static.append(f"{name} seed {seed}: LAMMPS's kerat {kr:.3g} is not below 1e-8")
+med = {name: [statistics.median(c) for c in zip(*rs)][:4] for name, rs in rows.items()}
 print("medians:")
 for name, (w, s, phi, z) in med.items():
     ratio = med["lammps"][0] / w
     print(f"{name:<20} {'':>6} {w:8.1f} {s:9.0f} {phi:8.4f} {z:7.3f}   {ratio:5.2f}x LAMMPS wall time"
           f"   dphi {phi - med['lammps'][2]:+.4f}  dz_all {z - med['lammps'][3]:+.3f}")
+for line in not_static:
+    print(f"compare_protocol: FAILED: {line}")
+sys.exit(1 if not_static else 0)
 PY
