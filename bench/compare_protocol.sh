@@ -82,7 +82,7 @@ for seed in seeds:
     if not done:
         sys.exit(f"compare_protocol: LAMMPS did not finish for seed {seed} (see {work}/lammps_{seed}.log)")
     start, end = map(float, open(f"{work}/lammps_{seed}.time").read().split())
-    kerat = re.search(r"PROTOCOL_DONE .* kerat (\S+)", log)
+    kerat = re.search(r"PROTOCOL_DONE step \d+ .* kerat ([-+.0-9eE]+)", log)  # not the input's echo
     rows["lammps"].append((end - start, int(done.group(1)), float(done.group(2)), float(done.group(3)),
                            float(kerat.group(1)) if kerat else float("nan"), float("nan")))
     for t in threads:
