@@ -11,7 +11,11 @@
 # Tsuji alpha 0.3407 = LAMMPS's coefficient for e = 0.5, skin 1e-5 m) and the same compression:
 # Berendsen's rate edot = (Pt - P) / (3 B Pdamp) is granjam's proportional controller with
 # edot_max = Pt / (3 B Pdamp), i.e. an inertial-number bound I = sqrt(rho Pt) d / (3 B Pdamp)
-# = 8.33e-4 at B = 1e8 Pa, Pdamp = 2e-5 s. granjam's stopping rule is LAMMPS's and more: KE
+# = 8.33e-4 at B = 1e8 Pa, Pdamp = 2e-5 s. The background damping is matched as a rate: fix
+# viscous's F = -gamma v with gamma = 6.5e-5 kg/s on grains of m = rho pi d^3 / 6 = 1.309e-9 kg
+# is a rate gamma / m = 4.966e4 1/s, granjam's --background-damping (whose default here,
+# sqrt(Pt / rho) / d = 2e5 1/s, gave packings 0.003 looser in phi). LAMMPS switches it on at the
+# target pressure, granjam keeps it on throughout (docs/protocol.md, "Damping"). granjam's stopping rule is LAMMPS's and more: KE
 # (translation and rotation) of the non-rattlers < KINETIC_TOLERANCE (default 1e-8, LAMMPS's
 # kefrac; granjam's own default is 1e-12) of the elastic energy, pressure within 1 %, and force
 # and torque balance of every non-rattler to 1e-4, which LAMMPS does not check. LAMMPS counts the
@@ -34,16 +38,19 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
+visc=6.5e-5                                                          # fix viscous gamma [kg/s]
+rate=$(awk -v g="$visc" 'BEGIN { printf "%.6g", g / (2500 * 3.14159265358979 / 6 * 1e-12) }')  # gamma / m [1/s]
 for seed in $seeds; do
   start=$(date +%s.%N)
-  (cd "$work" && lmp -in "$anchors/protocol.in" -var N 2000 -var seed "$seed" -var visc 6.5e-5 \
+  (cd "$work" && lmp -in "$anchors/protocol.in" -var N 2000 -var seed "$seed" -var visc "$visc" \
     -var out "$work/lammps_$seed.data" -log "$work/lammps_$seed.log" -screen none)
   end=$(date +%s.%N)
   echo "$start $end" >"$work/lammps_$seed.time"
   for t in $threads; do
     OMP_NUM_THREADS=$t "$granjam" pack --n 2000 --mu 0.3 --phi-init 0.3 --pressure 1e6 --seed "$seed" \
       --youngs-modulus 70e9 --poisson 0.2 --density 2500 --damping-coefficient 0.340740625 --skin 1e-5 \
-      --inertial-number 8.33e-4 --kinetic-tolerance "${KINETIC_TOLERANCE:-1e-8}" --threads "$t" --quiet --json \
+      --inertial-number 8.33e-4 --background-damping "$rate" --kinetic-tolerance "${KINETIC_TOLERANCE:-1e-8}" \
+      --threads "$t" --quiet --json \
       -o "$work/granjam_${seed}_$t.h5" >"$work/granjam_${seed}_$t.json"
   done
 done
