@@ -16,13 +16,14 @@
 # is a rate gamma / m = 4.966e4 1/s, granjam's --background-damping (whose default here,
 # sqrt(Pt / rho) / d = 2e5 1/s, gave packings 0.003 looser in phi). LAMMPS switches it on at the
 # target pressure, granjam keeps it on throughout (docs/protocol.md, "Damping"). granjam's stopping rule is LAMMPS's and more: KE
-# (translation and rotation) of the non-rattlers < KINETIC_TOLERANCE (default 1e-8, LAMMPS's
-# kefrac; granjam's own default is 1e-12) of the elastic energy, pressure within 1 %, and force
+# (translation and rotation) of the non-rattlers < KINETIC_TOLERANCE (default 1e-9; granjam's own
+# default is 1e-12) of the elastic energy, pressure within 1 %, and force
 # and torque balance of every non-rattler to 1e-4, which LAMMPS does not check. LAMMPS counts the
 # translational KE of every grain, rattlers too; so that the claim "at least as static" is checked
 # rather than assumed, LAMMPS's own measure (kerat of protocol.in: translational KE per grain over
 # e_el = 1.2 P V / N delta/d, delta from the mean Hertz force) is computed on granjam's file and
-# must be below 1e-8 too, or the script fails.
+# must be below 1e-8 too, or the script fails. LAMMPS's kefrac 1e-8 itself does not suffice: with
+# it, granjam's files measured kerat 1.5e-8 and 2.3e-8 (seeds 777, 779), the rattlers' share.
 # Prints, per seed, wall time, steps, phi, z_all and kerat of both, granjam's force residual, and
 # the medians and wall-time ratio.
 set -euo pipefail
@@ -49,7 +50,7 @@ for seed in $seeds; do
   for t in $threads; do
     OMP_NUM_THREADS=$t "$granjam" pack --n 2000 --mu 0.3 --phi-init 0.3 --pressure 1e6 --seed "$seed" \
       --youngs-modulus 70e9 --poisson 0.2 --density 2500 --damping-coefficient 0.340740625 --skin 1e-5 \
-      --inertial-number 8.33e-4 --background-damping "$rate" --kinetic-tolerance "${KINETIC_TOLERANCE:-1e-8}" \
+      --inertial-number 8.33e-4 --background-damping "$rate" --kinetic-tolerance "${KINETIC_TOLERANCE:-1e-9}" \
       --threads "$t" --quiet --json \
       -o "$work/granjam_${seed}_$t.h5" >"$work/granjam_${seed}_$t.json"
   done
