@@ -11,19 +11,22 @@
 # Tsuji alpha 0.3407 = LAMMPS's coefficient for e = 0.5, skin 1e-5 m) and the same compression:
 # Berendsen's rate edot = (Pt - P) / (3 B Pdamp) is granjam's proportional controller with
 # edot_max = Pt / (3 B Pdamp), i.e. an inertial-number bound I = sqrt(rho Pt) d / (3 B Pdamp)
-# = 8.33e-4 at B = 1e8 Pa, Pdamp = 2e-5 s. The background damping is matched as a rate: fix
-# viscous's F = -gamma v with gamma = 6.5e-5 kg/s on grains of m = rho pi d^3 / 6 = 1.309e-9 kg
-# is a rate gamma / m = 4.966e4 1/s, granjam's --background-damping (whose default here,
-# sqrt(Pt / rho) / d = 2e5 1/s, gave packings 0.003 looser in phi). LAMMPS switches it on at the
-# target pressure, granjam keeps it on throughout (docs/protocol.md, "Damping"). granjam's stopping rule is LAMMPS's and more: KE
-# (translation and rotation) of the non-rattlers < KINETIC_TOLERANCE (default 1e-9; granjam's own
-# default is 1e-12) of the elastic energy, pressure within 1 %, and force
-# and torque balance of every non-rattler to 1e-4, which LAMMPS does not check. LAMMPS counts the
-# translational KE of every grain, rattlers too; so that the claim "at least as static" is checked
-# rather than assumed, LAMMPS's own measure (kerat of protocol.in: translational KE per grain over
-# e_el = 1.2 P V / N delta/d, delta from the mean Hertz force) is computed on granjam's file and
-# must be below 1e-8 too, or the script fails. LAMMPS's kefrac 1e-8 itself does not suffice: with
-# it, granjam's files measured kerat 1.5e-8 and 2.3e-8 (seeds 777, 779), the rattlers' share.
+# = 8.33e-4 at B = 1e8 Pa, Pdamp = 2e-5 s.
+# The background damping is matched as a rate: fix viscous's F = -gamma v, gamma = 6.5e-5 kg/s, on
+# grains of m = rho pi d^3 / 6 = 1.309e-9 kg is gamma / m = 4.966e4 1/s, granjam's
+# --background-damping. (granjam's default, sqrt(Pt / rho) / d = 2e5 1/s, gave packings 0.003
+# looser in phi; BACKGROUND_DAMPING=default runs it, BACKGROUND_DAMPING=RATE another rate.) LAMMPS
+# switches it on at the target pressure, granjam keeps it on throughout (docs/protocol.md,
+# "Damping").
+# granjam's stopping rule is LAMMPS's and more: KE (translation and rotation) of the non-rattlers
+# < KINETIC_TOLERANCE (default 1e-9; granjam's own default is 1e-12) of the elastic energy, the
+# pressure within 1 %, and force and torque balance of every non-rattler to 1e-4, which LAMMPS does
+# not check. LAMMPS counts the translational KE of every grain, rattlers too; so that "at least as
+# static" is checked rather than assumed, LAMMPS's own measure (kerat of protocol.in:
+# translational KE per grain over e_el = 1.2 P V / N delta/d, delta from the mean Hertz force) is
+# computed on granjam's file and must be below 1e-8 too, or the script fails. LAMMPS's kefrac 1e-8
+# itself does not suffice: with it, granjam's files measured kerat 1.5e-8 and 2.3e-8 (seeds 777,
+# 779), the rattlers' share.
 # Prints, per seed, wall time, steps, phi, z_all and kerat of both, granjam's force residual, and
 # the medians and wall-time ratio.
 set -euo pipefail
@@ -39,8 +42,11 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
 echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')"
-visc=6.5e-5                                                          # fix viscous gamma [kg/s]
-rate=$(awk -v g="$visc" 'BEGIN { printf "%.6g", g / (2500 * 3.14159265358979 / 6 * 1e-12) }')  # gamma / m [1/s]
+# The matched material (protocol.in's d, rho, E, nu) and LAMMPS's fix viscous gamma [kg/s].
+diameter=1e-4 density=2500 youngs=70e9 poisson=0.2 visc=6.5e-5
+rate=$(awk -v g="$visc" -v rho="$density" -v d="$diameter" 'BEGIN { printf "%.6g", g / (rho * 3.14159265358979 / 6 * d^3) }')
+damping=(--background-damping "${BACKGROUND_DAMPING:-$rate}")
+[ "${BACKGROUND_DAMPING:-}" = default ] && damping=()
 for seed in $seeds; do
   start=$(date +%s.%N)
   (cd "$work" && lmp -in "$anchors/protocol.in" -var N 2000 -var seed "$seed" -var visc "$visc" \
@@ -49,8 +55,9 @@ for seed in $seeds; do
   echo "$start $end" >"$work/lammps_$seed.time"
   for t in $threads; do
     OMP_NUM_THREADS=$t "$granjam" pack --n 2000 --mu 0.3 --phi-init 0.3 --pressure 1e6 --seed "$seed" \
-      --youngs-modulus 70e9 --poisson 0.2 --density 2500 --damping-coefficient 0.340740625 --skin 1e-5 \
-      --inertial-number 8.33e-4 --background-damping "$rate" --kinetic-tolerance "${KINETIC_TOLERANCE:-1e-9}" \
+      --radius "$(awk -v d="$diameter" 'BEGIN { print d / 2 }')" --youngs-modulus "$youngs" --poisson "$poisson" \
+      --density "$density" --damping-coefficient 0.340740625 --skin 1e-5 \
+      --inertial-number 8.33e-4 "${damping[@]}" --kinetic-tolerance "${KINETIC_TOLERANCE:-1e-9}" \
       --threads "$t" --quiet --json \
       -o "$work/granjam_${seed}_$t.h5" >"$work/granjam_${seed}_$t.json"
   done
@@ -64,17 +71,19 @@ work, seeds, threads = sys.argv[1], sys.argv[2].split(), sys.argv[3].split()
 def lammps_kerat(path):
     """protocol.in's kerat on a granjam packing file: translational KE per grain (every grain)
     over e_el = 1.2 P V / N * delta / d, delta the Hertz overlap of the mean force
-    Fbar = 3 P V / ((Nc + 1) d), Nc = N z_all / 2 (equal spheres, E* = E / (2 (1 - nu^2)))."""
+    Fbar = 3 P V / ((Nc + 1) d), Nc = N z_all / 2 (equal spheres, E* = E / (2 (1 - nu^2)), with
+    E = 2 G (1 + nu) from the file's shear_modulus and poisson_ratio)."""
     with h5py.File(path, "r") as f:
         v = f["particles/velocity"][()]
         radius = f["particles/radius"][()]
         lengths = f["box/lengths"][()]
         rho, P = float(f.attrs["density"]), float(f.attrs["pressure"])
+        G, nu = float(f.attrs["shear_modulus"]), float(f.attrs["poisson_ratio"])
         n_contacts = len(f["contacts/pairs"])
     n, d = len(radius), 2 * float(radius.mean())
     volume = float(np.prod(lengths))
     ke = float(np.sum(0.5 * rho * (4 / 3) * math.pi * radius**3 * np.sum(v * v, axis=1)))
-    e_star, r_star = 70e9 / (2 * (1 - 0.2**2)), d / 4
+    e_star, r_star = 2 * G * (1 + nu) / (2 * (1 - nu**2)), d / 4
     f_bar = 3 * P * volume / ((n_contacts + 1) * d)
     delta = (abs(f_bar) / (4 / 3 * e_star * math.sqrt(r_star))) ** (2 / 3)
     e_el = 1.2 * P * volume / n * delta / d

@@ -2,7 +2,7 @@
 """Contact forces of a frictionless packing from its geometry alone (issue 4).
 
 Usage: /usr/bin/python3 scripts/isostatic_forces.py PACK.h5 [--json] [--force]
-                                                    [--rattler-min-contacts M]
+                                                    [--solver auto|dense|sparse] [--rattler-min-contacts M]
 
 An independent check of a granjam packing file (docs/file-format.md) that uses numpy and h5py, and
 scipy for large packings (no granjam code):
