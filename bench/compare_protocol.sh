@@ -27,6 +27,8 @@
 # computed on granjam's file and must be below 1e-8 too, or the script fails. LAMMPS's kefrac 1e-8
 # itself does not suffice: with it, granjam's files measured kerat 1.5e-8 and 2.3e-8 (seeds 777,
 # 779), the rattlers' share.
+# The formula itself is checked against LAMMPS: on LAMMPS's final data file, with the P and z it
+# printed, it must give LAMMPS's printed kerat to 1 %, or the script fails.
 # Prints, per seed, wall time, steps, phi, z_all and kerat of both, granjam's force residual, and
 # the medians and wall-time ratio.
 set -euo pipefail
@@ -62,32 +64,60 @@ for seed in $seeds; do
       -o "$work/granjam_${seed}_$t.h5" >"$work/granjam_${seed}_$t.json"
   done
 done
-"$python" - "$work" "$seeds" "$threads" <<'PY'
+"$python" - "$work" "$seeds" "$threads" "$youngs" "$poisson" <<'PY'
 import json, math, re, statistics, sys
 import h5py, numpy as np
 work, seeds, threads = sys.argv[1], sys.argv[2].split(), sys.argv[3].split()
+youngs, poisson = float(sys.argv[4]), float(sys.argv[5])
+formula_wrong = []
 
 
-def lammps_kerat(path):
-    """protocol.in's kerat on a granjam packing file: translational KE per grain (every grain)
-    over e_el = 1.2 P V / N * delta / d, delta the Hertz overlap of the mean force
-    Fbar = 3 P V / ((Nc + 1) d), Nc = N z_all / 2 (equal spheres, E* = E / (2 (1 - nu^2)), with
-    E = 2 G (1 + nu) from the file's shear_modulus and poisson_ratio)."""
+def kerat(mass, velocity, volume, pressure, contacts, d, e_star):
+    """protocol.in's kerat: translational KE per grain (every grain) over e_el = 1.2 P V / N delta/d,
+    delta the Hertz overlap of the mean force Fbar = 3 P V / ((Nc + 1) d), Nc = N z_all / 2 the
+    contacts (equal spheres, R* = d / 4)."""
+    n = len(mass)
+    ke = float(np.sum(0.5 * mass * np.sum(velocity * velocity, axis=1)))
+    f_bar = 3 * pressure * volume / ((contacts + 1) * d)
+    delta = (abs(f_bar) / (4 / 3 * e_star * math.sqrt(d / 4))) ** (2 / 3)
+    return ke / n / (1.2 * pressure * volume / n * delta / d + 1e-300)
+
+
+def granjam_kerat(path):
+    """kerat of a granjam packing file; E* = E / (2 (1 - nu^2)), E = 2 G (1 + nu) from the file."""
     with h5py.File(path, "r") as f:
         v = f["particles/velocity"][()]
         radius = f["particles/radius"][()]
-        lengths = f["box/lengths"][()]
+        volume = float(np.prod(f["box/lengths"][()]))
         rho, P = float(f.attrs["density"]), float(f.attrs["pressure"])
         G, nu = float(f.attrs["shear_modulus"]), float(f.attrs["poisson_ratio"])
-        n_contacts = len(f["contacts/pairs"])
-    n, d = len(radius), 2 * float(radius.mean())
-    volume = float(np.prod(lengths))
-    ke = float(np.sum(0.5 * rho * (4 / 3) * math.pi * radius**3 * np.sum(v * v, axis=1)))
-    e_star, r_star = 2 * G * (1 + nu) / (2 * (1 - nu**2)), d / 4
-    f_bar = 3 * P * volume / ((n_contacts + 1) * d)
-    delta = (abs(f_bar) / (4 / 3 * e_star * math.sqrt(r_star))) ** (2 / 3)
-    e_el = 1.2 * P * volume / n * delta / d
-    return ke / n / (e_el + 1e-300)
+        contacts = len(f["contacts/pairs"])
+    mass = rho * (4 / 3) * math.pi * radius**3
+    return kerat(mass, v, volume, P, contacts, 2 * float(radius.mean()), G * (1 + nu) / (1 - nu**2))
+
+
+def lammps_data_kerat(path, pressure, z, youngs, poisson):
+    """The same kerat of LAMMPS's final data file (atom_style sphere: id type diameter density x y
+    z ...; Velocities: id vx vy vz ...), with LAMMPS's printed P and z: the check that kerat()
+    reproduces LAMMPS's own number."""
+    lines = open(path).read().splitlines()
+    bounds = [list(map(float, l.split()[:2])) for l in lines if l.strip().endswith(("xlo xhi", "ylo yhi", "zlo zhi"))]
+    volume = float(np.prod([hi - lo for lo, hi in bounds]))
+    def section(name):
+        k = next(i for i, l in enumerate(lines) if l.split()[:1] == [name])
+        rows = []
+        for l in lines[k + 2:]:
+            if not l.strip():
+                break
+            rows.append(l.split())
+        return {int(r[0]): r for r in rows}
+    atoms, vel = section("Atoms"), section("Velocities")
+    ids = sorted(atoms)
+    diameter = np.array([float(atoms[i][2]) for i in ids])
+    mass = np.array([float(atoms[i][3]) for i in ids]) * math.pi / 6 * diameter**3
+    v = np.array([[float(x) for x in vel[i][1:4]] for i in ids])
+    return kerat(mass, v, volume, pressure, 0.5 * len(ids) * z, float(diameter.mean()),
+                 youngs / (2 * (1 - poisson**2)))
 
 
 rows = {"lammps": []}
@@ -99,14 +129,20 @@ for seed in seeds:
     if not done:
         sys.exit(f"compare_protocol: LAMMPS did not finish for seed {seed} (see {work}/lammps_{seed}.log)")
     start, end = map(float, open(f"{work}/lammps_{seed}.time").read().split())
-    kerat = re.search(r"PROTOCOL_DONE step \d+ .* kerat ([-+.0-9eE]+)", log)  # not the input's echo
+    # The PROTOCOL_DONE line itself, not the input's echo of it.
+    printed = re.search(r"PROTOCOL_DONE step \d+ phi \S+ z (\S+) P (\S+) kerat ([-+.0-9eE]+)", log)
+    lammps_kerat = float(printed.group(3))
+    ours = lammps_data_kerat(f"{work}/lammps_{seed}.data", float(printed.group(2)), float(printed.group(1)),
+                             youngs, poisson)
+    if not math.isclose(ours, lammps_kerat, rel_tol=0.01):  # LAMMPS prints 3 digits
+        formula_wrong.append(f"seed {seed}: kerat of LAMMPS's data file {ours:.4g}, LAMMPS printed {lammps_kerat:.3g}")
     rows["lammps"].append((end - start, int(done.group(1)), float(done.group(2)), float(done.group(3)),
-                           float(kerat.group(1)) if kerat else float("nan"), float("nan")))
+                           lammps_kerat, float("nan")))
     for t in threads:
         d = json.load(open(f"{work}/granjam_{seed}_{t}.json"))
         r = d["ladder"][0]
         rows[f"granjam, {t} thread{'s' if t != '1' else ''}"].append(
-            (d["wall_seconds"], d["steps"], r["phi"], r["z_all"], lammps_kerat(f"{work}/granjam_{seed}_{t}.h5"),
+            (d["wall_seconds"], d["steps"], r["phi"], r["z_all"], granjam_kerat(f"{work}/granjam_{seed}_{t}.h5"),
              r["force_residual"]))
 print(f"{'code':<20} {'seed':>6} {'wall s':>8} {'steps':>9} {'phi':>8} {'z_all':>7} {'kerat':>9} {'F resid':>9}")
 not_static = []
@@ -121,7 +157,9 @@ for name, (w, s, phi, z) in med.items():
     ratio = med["lammps"][0] / w
     print(f"{name:<20} {'':>6} {w:8.1f} {s:9.0f} {phi:8.4f} {z:7.3f}   {ratio:5.2f}x LAMMPS wall time"
           f"   dphi {phi - med['lammps'][2]:+.4f}  dz_all {z - med['lammps'][3]:+.3f}")
+for line in formula_wrong:
+    print(f"compare_protocol: FAILED: the kerat formula does not reproduce LAMMPS's: {line}")
 for line in not_static:
     print(f"compare_protocol: FAILED: {line}")
-sys.exit(1 if not_static else 0)
+sys.exit(1 if not_static or formula_wrong else 0)
 PY
