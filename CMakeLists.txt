@@ -53,6 +53,7 @@ add_library(granjam_core
   src/granjam/neighbor/verlet_list.cpp
   src/granjam/neighbor/spatial_order.cpp
   src/granjam/dynamics/engine.cpp
+  src/granjam/dynamics/grain_gather.cpp
   src/granjam/dynamics/pair_force_batch.cpp
   src/granjam/dynamics/observables.cpp
   src/granjam/dynamics/time_step_advisor.cpp
@@ -91,6 +92,8 @@ add_library(granjam_core
   src/granjam/analysis/import_check.cpp
 )
 target_include_directories(granjam_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The per-grain sums of the slots: scalar (dynamics/grain_gather.cpp says why).
+set_source_files_properties(src/granjam/dynamics/grain_gather.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
 target_link_libraries(granjam_core PUBLIC fmt::fmt PRIVATE granjam_warnings)
 target_include_directories(granjam_core PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(granjam_core PRIVATE ${HDF5_C_LIBRARIES} SQLite::SQLite3 tomlplusplus::tomlplusplus)

@@ -122,6 +122,9 @@ class Engine {
   /// (construction, refresh()), so that re-evaluating a state never adds slip. A non-zero
   /// `half_kick` then applies velocity Verlet's second half kick with the new forces.
   void compute_forces(double history_dt, double half_kick);
+  /// Step 2 of compute_forces for grains [begin, end): each sums its slots in slot order, then its
+  /// wall contacts and the background damping. True when a grain overlaps a wall beyond the limit.
+  bool gather_grains(std::size_t begin, std::size_t end, double history_dt, double half_kick);
   /// First half kick and drift (with the affine remap and the periodic wrap) in one pass; then
   /// the displacement bound.
   void kick_and_drift(double dt);
