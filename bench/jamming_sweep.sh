@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The jamming point against friction (issue 4's validation runs; docs/validation.md):
 # fresh --jamming compressions from the gas for every mu and phi_i, one table of z_c, phi_c and
-# the state of the lowest rung (z, z_all, rattlers, kappa, Q6 or psi6).
+# the state of the lowest rung (z, z_all, rattlers, kappa, Q6 or psi6), beside the z_c and phi that
+# the extended Maxwell counting predicts (granjam theory) with kappa_inf from the mu = inf packing.
 #
 #   bash bench/jamming_sweep.sh [N] [MUS] [PHI_INITS] [DIM] [EXTRA PACK OPTIONS...]
 #   e.g. bash bench/jamming_sweep.sh 10000 "0 0.001 0.01 0.03 0.1 0.3 1 10 inf" "0.55 0.45" 3
@@ -37,22 +38,44 @@ for phi in $phis; do
   done
 done
 
-"$python" - "$out" "$dim" "$n" "$mus" "$phis" <<'PY'
-import json, sys
-out, dim, n, mus, phis = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4].split(), sys.argv[5].split()
+"$python" - "$out" "$dim" "$n" "$mus" "$phis" "$granjam" <<'PY'
+import json, subprocess, sys
+out, dim, n, mus, phis, granjam = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4].split(), sys.argv[5].split(), sys.argv[6]
 order = "q6" if dim == "3" else "psi6"
-print(f"{'mu':>6} {'phi_i':>6} {'z_c':>14} {'phi_c':>16} {'z':>7} {'z_all':>7} {'ratt':>6} {'kappa':>7} {order:>6} {'steps':>10} {'wall s':>8}")
+
+def load(tag):
+    try:
+        return json.load(open(f"{out}/{tag}.json")), json.load(open(f"{out}/{tag}.info.json"))
+    except FileNotFoundError:
+        return None, None
+
+def predicted(mu, kappa):
+    """z_c and phi of the paper's extended Maxwell counting (granjam theory, THEORY.md) at this mu."""
+    if kappa is None:
+        return None
+    r = subprocess.run([granjam, "theory", "--dim", dim, "--mu", mu, "--kappa", repr(kappa), "--json"],
+                       check=True, capture_output=True, text=True)
+    return json.loads(r.stdout)
+
+# Measured beside predicted, not pass/fail (THEORY.md: the two need not agree). The prediction
+# takes kappa_inf = <F_n>/<|F_t|> from the lowest rung of the mu = inf packing of the same phi_i.
+print(f"{'mu':>6} {'phi_i':>6} {'z_c':>14} {'z_c theory':>10} {'phi_c':>16} {'phi theory':>10} {'z':>7} {'z_all':>7} "
+      f"{'ratt':>6} {'kappa':>7} {order:>6} {'steps':>10} {'wall s':>8}")
 for phi in phis:
+    _, inf_info = load(f"d{dim}_n{n}_muinf_phi{phi}")
+    kappa_inf = inf_info.get("kappa") if inf_info else None
     for mu in mus:
-        tag = f"d{dim}_n{n}_mu{mu}_phi{phi}"
-        try:
-            d = json.load(open(f"{out}/{tag}.json"))
-            i = json.load(open(f"{out}/{tag}.info.json"))
-        except FileNotFoundError:
+        d, i = load(f"d{dim}_n{n}_mu{mu}_phi{phi}")
+        if d is None:
             continue
         kappa = i.get("kappa")
         kappa = f"{kappa:7.3f}" if isinstance(kappa, (int, float)) else f"{'-':>7}"
-        print(f"{mu:>6} {phi:>6} {d['z_c']:7.3f}+-{d['z_c_error']:.3f} {d['phi_c']:8.4f}+-{d['phi_c_error']:.5f} "
-              f"{i['z']:7.3f} {i['z_all']:7.3f} {i['rattler_fraction']:6.3f} {kappa} {i[order]:6.3f} "
+        t = predicted(mu, kappa_inf)
+        z_t = f"{t['z']:10.3f}" if t else f"{'-':>10}"
+        phi_t = f"{t['phi']:10.4f}" if t else f"{'-':>10}"
+        print(f"{mu:>6} {phi:>6} {d['z_c']:7.3f}+-{d['z_c_error']:.3f} {z_t} {d['phi_c']:8.4f}+-{d['phi_c_error']:.5f} "
+              f"{phi_t} {i['z']:7.3f} {i['z_all']:7.3f} {i['rattler_fraction']:6.3f} {kappa} {i[order]:6.3f} "
               f"{d['steps']:10d} {d['wall_seconds']:8.0f}")
+    if kappa_inf is not None:
+        print(f"(phi_i {phi}: theory columns with kappa_inf = {kappa_inf:.3f} from the mu = inf packing)")
 PY
