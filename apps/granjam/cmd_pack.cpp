@@ -86,16 +86,20 @@ class ProgressReporter {
         "{:.0f} steps/s, elapsed {:.0f} s, ETA {}\n",
         g.rung + 1, rungs, g.target_pressure, o_.pack.pressure_unit(),
         g.stage == PackStage::compression ? "compression" : "relaxation", g.pressure, g.phi, g.z_all, g.kinetic_ratio,
-        g.steps, g.time_step, line->steps_per_second, line->elapsed, eta);
+        g.steps, g.time_step, line->steps_per_second, earlier_ + line->elapsed, eta);
   }
   void say(const std::string& line) const {
     if (!o_.quiet) std::cerr << "pack: " << line << '\n';
   }
-  double elapsed() const { return meter_.elapsed(); }
+  /// Wall-clock seconds of the whole run: this process's, plus the earlier legs' of a resumed run.
+  double elapsed() const { return earlier_ + meter_.elapsed(); }
+  double elapsed_this_process() const { return meter_.elapsed(); }
+  void set_earlier_legs(double seconds) { earlier_ = seconds; }
 
  private:
   const PackCommandOptions& o_;
   PackProgressMeter meter_;
+  double earlier_ = 0.0;
 };
 
 nlohmann::json rung_json(const RungResult& r) {
@@ -121,7 +125,9 @@ void run(PackCommandOptions& o) {
   std::unique_ptr<PackProtocol<D>> protocol;
   if (o.resume) {
     protocol = std::make_unique<PackProtocol<D>>(PackProtocol<D>::resume(s, read_whole_file(checkpoint_path)));
-    report.say(fmt::format("resumed from '{}' at step {}", checkpoint_path, protocol->steps()));
+    report.set_earlier_legs(protocol->wall_seconds_before_resume());
+    report.say(fmt::format("resumed from '{}' at step {} ({:.0f} s of wall time before)", checkpoint_path,
+                           protocol->steps(), protocol->wall_seconds_before_resume()));
   } else {
     protocol = start_pack<D>(po, s, say);
   }
@@ -133,7 +139,7 @@ void run(PackCommandOptions& o) {
   hooks.after_interval = [&](const PackProtocol<D>& p) {
     report.maybe_report(p, rungs);
     if (Clock::now() - last_checkpoint > std::chrono::duration<double>(o.checkpoint_every) && !p.finished()) {
-      const std::string bytes = p.checkpoint();
+      const std::string bytes = p.checkpoint(report.elapsed());
       io::write_file_atomically(checkpoint_path, [&](std::ostream& out) { out.write(bytes.data(), bytes.size()); });
       last_checkpoint = Clock::now();
     }
@@ -157,6 +163,7 @@ void run(PackCommandOptions& o) {
                             {"output", o.output},
                             {"steps", result.steps},
                             {"wall_seconds", report.elapsed()},
+                            {"wall_seconds_this_process", report.elapsed_this_process()},
                             {"resumed", o.resume},
                             {"rattler_min_contacts", s.criteria.rattler_min_contacts},
                             {"inertial_number_bound", s.inertial_number}};

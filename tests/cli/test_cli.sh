@@ -235,12 +235,20 @@ kill -9 "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
 if [ -e "$work/killed.h5" ]; then
   fail "pack finished before it could be killed (or left an output when killed)"
-elif ! OMP_NUM_THREADS=2 "$granjam" "${pack_args[@]}" -o "$work/killed.h5" --checkpoint-every 0.05 --resume 2>"$err"; then
+elif ! OMP_NUM_THREADS=2 "$granjam" "${pack_args[@]}" -o "$work/killed.h5" --checkpoint-every 0.05 --resume \
+    --json >"$out" 2>"$err"; then
   fail "pack --resume: $(cat "$err")"
 elif ! cmp -s "$work/whole.h5" "$work/killed.h5"; then
   fail "pack --resume after SIGKILL wrote other bytes than an uninterrupted run"
 elif [ -e "$work/killed.h5.checkpoint" ]; then
   fail "pack left its checkpoint after finishing"
+elif ! "$python" -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+# The killed leg ran at least until its first checkpoint (0.05 s): the total counts it.
+assert d["resumed"] and d["wall_seconds"] >= d["wall_seconds_this_process"] + 0.04, d
+' "$out" 2>>"$err"; then
+  fail "pack --resume: the summary does not count the killed leg's wall time: $(cat "$err")"
 else
   passed=$((passed + 1))
 fi

@@ -288,31 +288,55 @@ TYPED_TEST(pack_protocol, resumed_checkpoint_ends_with_the_same_bits) {
   EXPECT_EQ(whole.last_result().state.z, resumed.last_result().state.z);
 }
 
-// A checkpoint of format 1 (before --relaxation and FIRE's state) still resumes: made here from a
-// format-2 checkpoint by the format-1 layout (magic, fingerprint without the relaxation setting,
-// no FIRE fields at the end). Under damped relaxation FIRE's state is never used, so the run
-// must end with the bits of an uninterrupted one.
-TEST(pack_protocol_resume, format_1_checkpoint_resumes_with_the_same_bits) {
+// Checkpoints of formats 1 and 2 still resume: made here from a format-3 checkpoint by the older
+// layouts. Format 2 lacks the trailing wall-clock seconds; format 1 also the relaxation setting in
+// its fingerprint and FIRE's fields. Under damped relaxation FIRE's state is never used, so both
+// runs must end with the bits of an uninterrupted one.
+TEST(pack_protocol_resume, format_1_and_2_checkpoints_resume_with_the_same_bits) {
   const PackProtocolSettings s = settings<3>(0.5, 1e-5);
   const GasState<3> gas = small_gas<3>(200, 4);
   const PackProtocol<3> whole = run_to_end(PackProtocol<3>(s, gas));
   PackProtocol<3> first(s, gas);
   for (int k = 0; k < 100; ++k) first.advance();
   ASSERT_FALSE(first.finished());
-  const std::string v2 = first.checkpoint();
-  const std::string magic2 = "granjam pack checkpoint, format 2";
-  const std::size_t header = 8 + magic2.size() + 4 + 8 + s.fingerprint().size();
-  ASSERT_EQ(v2.substr(8, magic2.size()), magic2);
+  const std::string v3 = first.checkpoint(12.5);
+  const std::string magic3 = "granjam pack checkpoint, format 3";
+  const std::size_t header = 8 + magic3.size() + 4 + 8 + s.fingerprint().size();
+  ASSERT_EQ(v3.substr(8, magic3.size()), magic3);
+  constexpr std::size_t kWallField = 8;
   constexpr std::size_t kFireFields = 1 + 4 * 8;  // active flag, alpha, step factor, two counters
+  const std::string body = v3.substr(header);
+  io::BinaryWriter v2;
+  v2.put_string("granjam pack checkpoint, format 2");
+  v2.put<std::int32_t>(3);
+  v2.put_string(s.fingerprint());
+  const std::string bytes2 = v2.bytes() + body.substr(0, body.size() - kWallField);
+  const PackProtocol<3> resumed2 = run_to_end(PackProtocol<3>::resume(s, bytes2));
+  expect_same_bits(whole, resumed2);
+  EXPECT_EQ(PackProtocol<3>::resume(s, bytes2).wall_seconds_before_resume(), 0.0);
   io::BinaryWriter v1;
   v1.put_string("granjam pack checkpoint, format 1");
   v1.put<std::int32_t>(3);
   v1.put_string(s.fingerprint(false));
-  const std::string bytes = v1.bytes() + v2.substr(header, v2.size() - header - kFireFields);
-  const PackProtocol<3> resumed = run_to_end(PackProtocol<3>::resume(s, bytes));
-  expect_same_bits(whole, resumed);
-  // The format-2 reader must not take the format-1 bytes for its own, nor the reverse.
-  EXPECT_THROW((void)PackProtocol<3>::resume(s, v2.substr(0, v2.size() - kFireFields)), InputError);
+  const std::string bytes1 = v1.bytes() + body.substr(0, body.size() - kWallField - kFireFields);
+  const PackProtocol<3> resumed1 = run_to_end(PackProtocol<3>::resume(s, bytes1));
+  expect_same_bits(whole, resumed1);
+  // No reader takes another format's bytes for its own.
+  EXPECT_THROW((void)PackProtocol<3>::resume(s, v3.substr(0, v3.size() - kWallField)), InputError);
+  EXPECT_THROW((void)PackProtocol<3>::resume(s, bytes2 + std::string(kWallField, '\0')), InputError);
+}
+
+// The checkpoint carries the run's wall-clock seconds so far, so that a resumed run reports the
+// time of all its legs; the number is not part of the state and leaves the bits alone.
+TEST(pack_protocol_resume, wall_seconds_travel_with_the_checkpoint) {
+  const PackProtocolSettings s = settings<3>(0.5, 1e-5);
+  PackProtocol<3> fresh(s, small_gas<3>(200, 4));
+  EXPECT_EQ(fresh.wall_seconds_before_resume(), 0.0);
+  for (int k = 0; k < 20; ++k) fresh.advance();
+  const PackProtocol<3> resumed = PackProtocol<3>::resume(s, fresh.checkpoint(4321.25));
+  EXPECT_EQ(resumed.wall_seconds_before_resume(), 4321.25);
+  EXPECT_EQ(resumed.checkpoint(4321.25), fresh.checkpoint(4321.25));
+  EXPECT_NE(resumed.checkpoint(1.0), fresh.checkpoint(4321.25));
 }
 
 TEST(pack_protocol_resume, other_settings_or_damaged_bytes_are_rejected) {

@@ -15,9 +15,11 @@
 namespace granjam {
 namespace {
 
-// Format 2 adds the relaxation method and FIRE's state; format 1 still resumes (as damped
-// relaxation state, with FIRE starting afresh if --relaxation fire is given).
-constexpr const char* kCheckpointMagic = "granjam pack checkpoint, format 2";
+// Format 3 adds the wall-clock seconds of the run so far; format 2 added the relaxation method
+// and FIRE's state. Both older formats still resume: format 2 with no earlier wall time, format 1
+// also as damped relaxation state (FIRE starting afresh if --relaxation fire is given).
+constexpr const char* kCheckpointMagic = "granjam pack checkpoint, format 3";
+constexpr const char* kCheckpointMagicV2 = "granjam pack checkpoint, format 2";
 constexpr const char* kCheckpointMagicV1 = "granjam pack checkpoint, format 1";
 
 EngineSettings engine_settings_for(const PackProtocolSettings& s, double first_time_step) {
@@ -227,7 +229,7 @@ PackProgress PackProtocol<D>::progress() const {
 }
 
 template <int D>
-std::string PackProtocol<D>::checkpoint() const {
+std::string PackProtocol<D>::checkpoint(double wall_seconds) const {
   io::BinaryWriter out;
   out.put_string(kCheckpointMagic);
   out.put<std::int32_t>(D);
@@ -244,6 +246,7 @@ std::string PackProtocol<D>::checkpoint() const {
   out.put_vector(results_);
   out.put(fire_active_);
   fire_.save(out);
+  out.put(wall_seconds);
   return out.bytes();
 }
 
@@ -254,7 +257,9 @@ PackProtocol<D> PackProtocol<D>::resume(const PackProtocolSettings& s, const std
     io::BinaryReader in(bytes);
     const std::string magic = in.get_string();
     const bool format1 = magic == kCheckpointMagicV1;
-    if (magic != kCheckpointMagic && !format1) throw InputError("--resume", "not a granjam pack checkpoint");
+    const bool format2 = magic == kCheckpointMagicV2;
+    if (magic != kCheckpointMagic && !format1 && !format2)
+      throw InputError("--resume", "not a granjam pack checkpoint");
     const auto dim = in.get<std::int32_t>();
     if (dim != D) throw InputError("--resume", fmt::format("the checkpoint is a {}D packing, not {}D", dim, D));
     if (in.get_string() != s.fingerprint(!format1))
@@ -275,6 +280,7 @@ PackProtocol<D> PackProtocol<D>::resume(const PackProtocolSettings& s, const std
       in.get(fire_active);
       fire.load(in);
     }
+    if (!format1 && !format2) in.get(p.wall_seconds_before_);
     if (!in.at_end() || p.rung_ > s.pressures.size()) throw std::runtime_error("trailing or inconsistent data");
     if (p.stage_ != PackStage::done) {
       // The controller's target and bound follow from the rung; the engine kept its damping.

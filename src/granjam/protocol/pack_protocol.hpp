@@ -83,8 +83,12 @@ class PackProtocol {
   bool finished() const { return stage_ == PackStage::done; }
   /// One control interval; returns true when it completed a rung (then last_result() is new).
   bool advance();
-  /// The whole state as bytes (engine, controller, stage, results so far).
-  std::string checkpoint() const;
+  /// The whole state as bytes (engine, controller, stage, results so far), and `wall_seconds`,
+  /// the wall-clock time the run has taken so far (carried for the report, not part of the state).
+  std::string checkpoint(double wall_seconds = 0.0) const;
+  /// The wall_seconds of the checkpoint this protocol resumed from (0 for a fresh run, or a
+  /// checkpoint of format 1 or 2): the earlier legs' time, up to their last checkpoint.
+  double wall_seconds_before_resume() const { return wall_seconds_before_; }
 
   const Engine<D>& engine() const { return engine_; }
   const std::vector<RungResult>& results() const { return results_; }
@@ -116,6 +120,7 @@ class PackProtocol {
   double max_inertial_number_ = 0.0;
   double last_pressure_ = 0.0;
   double gas_max_overlap_ = 0.0;
+  double wall_seconds_before_ = 0.0;
   double r_min_ = 0.0, r_max_ = 0.0, mean_diameter_ = 0.0;
   double rung_damping_ = 0.0;        ///< gamma_b of this rung
   double advised_time_step_ = 0.0;   ///< the advisor's dt of this control interval
