@@ -64,14 +64,15 @@ std::string option_of(const std::string& key) {
   return o;
 }
 
-/// Runs `granjam pack ARGS` in this process, its stdout discarded; exceptions propagate.
-void run_pack(const std::vector<std::string>& args) {
+/// Runs `granjam pack ARGS` in this process and returns its stdout (not printed); exceptions
+/// propagate.
+std::string run_pack(const std::vector<std::string>& args) {
   CLI::App app;
   register_pack(app);
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   reversed.push_back("pack");
-  std::ostringstream discard;
-  auto* old = std::cout.rdbuf(discard.rdbuf());
+  std::ostringstream captured;
+  auto* old = std::cout.rdbuf(captured.rdbuf());
   try {
     app.parse(reversed);  // CLI11 takes the arguments in reverse order
   } catch (...) {
@@ -79,6 +80,7 @@ void run_pack(const std::vector<std::string>& args) {
     throw;
   }
   std::cout.rdbuf(old);
+  return captured.str();
 }
 
 /// Keys of the campaign file: the options of granjam pack.
@@ -96,7 +98,7 @@ std::string unit_path(const Campaign& c, const Unit& u) { return (fs::path(c.out
 std::vector<std::string> unit_args(const Campaign& c, const Unit& u) {
   std::vector<std::string> a = u.pack_args;
   const std::string out = unit_path(c, u);
-  a.insert(a.end(), {"--quiet", "-o", out, "--checkpoint-every", fmt::format("{}", c.checkpoint_every)});
+  a.insert(a.end(), {"--quiet", "--json", "-o", out, "--checkpoint-every", fmt::format("{}", c.checkpoint_every)});
   if (fs::exists(out + ".checkpoint")) a.push_back("--resume");
   return a;
 }
@@ -186,8 +188,13 @@ Outcome run_unit(const Campaign& c, const Unit& u) {
   const auto start = Clock::now();
   Outcome out;
   const std::string path = unit_path(c, u);
+  // pack's own wall_seconds counts the earlier legs of a resumed unit too (checkpoint format 3).
+  std::optional<double> pack_wall;
   try {
-    if (!finished_file(path)) run_pack(unit_args(c, u));
+    if (!finished_file(path)) {
+      const nlohmann::json summary = nlohmann::json::parse(run_pack(unit_args(c, u)));
+      if (summary.contains("wall_seconds")) pack_wall = summary["wall_seconds"].get<double>();
+    }
     out.metrics = read_metrics(path);
     out.ok = true;
   } catch (const InputError& e) {
@@ -195,7 +202,7 @@ Outcome run_unit(const Campaign& c, const Unit& u) {
   } catch (const std::exception& e) {
     out.message = e.what();
   }
-  out.metrics.wall_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  out.metrics.wall_seconds = pack_wall ? *pack_wall : std::chrono::duration<double>(Clock::now() - start).count();
   out.metrics.host = host_name();
   return out;
 }
