@@ -87,10 +87,18 @@ wait "$pid"
 
 # --- kill -9 the whole (serial) job at random moments, then finish: the same bits
 campaign killed killed
+# Each kill lands inside a unit: once some unit has a checkpoint (it is running; the file goes
+# when it finishes), after a random further delay. A kill at a fixed random time could miss every
+# unit on a fast machine, where the 4 units take about 3 s in all.
 for k in 1 2 3; do
   "$granjam" sweep "$work/killed.toml" --quiet &
   pid=$!
-  sleep "$($python -c 'import random; print(round(random.uniform(0.5, 3.0), 2))')"
+  for _ in $(seq 100); do
+    compgen -G "$work/killed/units/*.checkpoint" >/dev/null && break
+    kill -0 "$pid" 2>/dev/null || break
+    sleep 0.05
+  done
+  sleep "$($python -c 'import random; print(round(random.uniform(0.0, 0.3), 2))')"
   kill -KILL "$pid" 2>/dev/null
   wait "$pid" 2>/dev/null
 done
