@@ -86,20 +86,19 @@ class ProgressReporter {
         "{:.0f} steps/s, elapsed {:.0f} s, ETA {}\n",
         g.rung + 1, rungs, g.target_pressure, o_.pack.pressure_unit(),
         g.stage == PackStage::compression ? "compression" : "relaxation", g.pressure, g.phi, g.z_all, g.kinetic_ratio,
-        g.steps, g.time_step, line->steps_per_second, earlier_ + line->elapsed, eta);
+        g.steps, g.time_step, line->steps_per_second, line->elapsed, eta);
   }
   void say(const std::string& line) const {
     if (!o_.quiet) std::cerr << "pack: " << line << '\n';
   }
   /// Wall-clock seconds of the whole run: this process's, plus the earlier legs' of a resumed run.
-  double elapsed() const { return earlier_ + meter_.elapsed(); }
-  double elapsed_this_process() const { return meter_.elapsed(); }
-  void set_earlier_legs(double seconds) { earlier_ = seconds; }
+  double elapsed() const { return meter_.elapsed(); }
+  double elapsed_this_process() const { return meter_.elapsed_this_process(); }
+  void resumed(double earlier_seconds, std::uint64_t steps) { meter_.resumed(earlier_seconds, steps); }
 
  private:
   const PackCommandOptions& o_;
   PackProgressMeter meter_;
-  double earlier_ = 0.0;
 };
 
 nlohmann::json rung_json(const RungResult& r) {
@@ -125,7 +124,7 @@ void run(PackCommandOptions& o) {
   std::unique_ptr<PackProtocol<D>> protocol;
   if (o.resume) {
     protocol = std::make_unique<PackProtocol<D>>(PackProtocol<D>::resume(s, read_whole_file(checkpoint_path)));
-    report.set_earlier_legs(protocol->wall_seconds_before_resume());
+    report.resumed(protocol->wall_seconds_before_resume(), protocol->steps());
     report.say(fmt::format("resumed from '{}' at step {} ({:.0f} s of wall time before)", checkpoint_path,
                            protocol->steps(), protocol->wall_seconds_before_resume()));
   } else {

@@ -10,7 +10,9 @@
 
 #include <cmath>
 #include <cstring>
+#include <chrono>
 #include <map>
+#include <thread>
 #include <utility>
 
 #include "granjam/analysis/contact_network.hpp"
@@ -20,6 +22,7 @@
 #include "granjam/io/packing_file.hpp"
 #include "granjam/protocol/frictionless_gas.hpp"
 #include "granjam/protocol/pack_protocol.hpp"
+#include "granjam/protocol/pack_run.hpp"
 #include "granjam/util/errors.hpp"
 
 namespace granjam {
@@ -337,6 +340,33 @@ TEST(pack_protocol_resume, wall_seconds_travel_with_the_checkpoint) {
   EXPECT_EQ(resumed.wall_seconds_before_resume(), 4321.25);
   EXPECT_EQ(resumed.checkpoint(4321.25), fresh.checkpoint(4321.25));
   EXPECT_NE(resumed.checkpoint(1.0), fresh.checkpoint(4321.25));
+}
+
+// A resumed run's progress line counts the earlier legs in its elapsed time, and rates only the
+// steps of this process: the first line after a resume once reported all the run's steps over
+// two seconds (millions of steps/s).
+TEST(pack_progress_meter, a_resumed_run_rates_only_its_own_steps) {
+  using Clock = std::chrono::steady_clock;
+  const PackProtocolSettings s = settings<3>(0.5, 1e-5);
+  PackProtocol<3> fresh(s, small_gas<3>(200, 4));
+  for (int k = 0; k < 40; ++k) fresh.advance();
+  PackProtocol<3> resumed = PackProtocol<3>::resume(s, fresh.checkpoint(500.0));
+  const std::uint64_t steps_at_resume = resumed.steps();
+  PackProgressMeter meter(0.0);
+  meter.resumed(resumed.wall_seconds_before_resume(), steps_at_resume);
+  const auto after_start = Clock::now();
+  resumed.advance();
+  resumed.advance();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const double lower_bound_seconds = std::chrono::duration<double>(Clock::now() - after_start).count();
+  const std::optional<PackProgressLine> line = meter.poll(resumed, 1);
+  ASSERT_TRUE(line.has_value());
+  const auto own_steps = static_cast<double>(resumed.steps() - steps_at_resume);
+  ASSERT_GT(own_steps, 0.0);
+  ASSERT_GT(steps_at_resume, 10 * (resumed.steps() - steps_at_resume));
+  EXPECT_LE(line->steps_per_second, own_steps / lower_bound_seconds);
+  EXPECT_GE(line->elapsed, 500.0 + lower_bound_seconds);
+  EXPECT_GE(meter.elapsed(), 500.0 + meter.elapsed_this_process());
 }
 
 TEST(pack_protocol_resume, other_settings_or_damaged_bytes_are_rejected) {

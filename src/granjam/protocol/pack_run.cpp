@@ -153,7 +153,16 @@ PackProgressMeter::PackProgressMeter(double interval_seconds)
       start_(Clock::now()),
       last_(start_) {}
 
-double PackProgressMeter::elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+void PackProgressMeter::resumed(double earlier_seconds, std::uint64_t steps) {
+  earlier_seconds_ = earlier_seconds;
+  last_steps_ = steps;
+}
+
+double PackProgressMeter::elapsed_this_process() const {
+  return std::chrono::duration<double>(Clock::now() - start_).count();
+}
+
+double PackProgressMeter::elapsed() const { return earlier_seconds_ + elapsed_this_process(); }
 
 template <int D>
 std::optional<PackProgressLine> PackProgressMeter::poll(const PackProtocol<D>& p, std::size_t rungs) {

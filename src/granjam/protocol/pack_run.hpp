@@ -81,7 +81,7 @@ struct PackProgressLine {
   PackProgress at;
   std::size_t rungs = 0;
   double steps_per_second = 0.0;
-  double elapsed = 0.0;                ///< wall seconds since the meter started
+  double elapsed = 0.0;                ///< wall seconds of the run: earlier legs plus this process's
   std::optional<double> eta_seconds;   ///< compression: ln p extrapolated to the target
 };
 
@@ -93,11 +93,17 @@ class PackProgressMeter {
   /// A line when the interval has passed since the last one (or since the start), else nothing.
   template <int D>
   std::optional<PackProgressLine> poll(const PackProtocol<D>& p, std::size_t rungs);
+  /// A resumed run: its earlier legs took `earlier_seconds` of wall time and it goes on from
+  /// step `steps` (the first line's steps/s counts only the steps of this process).
+  void resumed(double earlier_seconds, std::uint64_t steps);
+  /// Wall seconds of the whole run: the earlier legs' plus this process's.
   double elapsed() const;
+  double elapsed_this_process() const;
 
  private:
   Clock::duration interval_;
   Clock::time_point start_, last_;
+  double earlier_seconds_ = 0.0;
   std::uint64_t last_steps_ = 0;
   double last_pressure_ = 0.0;
 };
