@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <chrono>
+#include <limits>
 #include <map>
 #include <thread>
 #include <utility>
@@ -340,6 +341,9 @@ TEST(pack_protocol_resume, wall_seconds_travel_with_the_checkpoint) {
   EXPECT_EQ(resumed.wall_seconds_before_resume(), 4321.25);
   EXPECT_EQ(resumed.checkpoint(4321.25), fresh.checkpoint(4321.25));
   EXPECT_NE(resumed.checkpoint(1.0), fresh.checkpoint(4321.25));
+  // A negative or non-finite total (a damaged file, or a caller's bug) is refused, not reported.
+  for (const double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()})
+    EXPECT_THROW((void)PackProtocol<3>::resume(s, fresh.checkpoint(bad)), InputError) << bad;
 }
 
 // A resumed run's progress line counts the earlier legs in its elapsed time, and rates only the

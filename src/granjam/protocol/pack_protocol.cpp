@@ -282,6 +282,8 @@ PackProtocol<D> PackProtocol<D>::resume(const PackProtocolSettings& s, const std
     }
     if (!format1 && !format2) in.get(p.wall_seconds_before_);
     if (!in.at_end() || p.rung_ > s.pressures.size()) throw std::runtime_error("trailing or inconsistent data");
+    if (!(p.wall_seconds_before_ >= 0.0) || !std::isfinite(p.wall_seconds_before_))
+      throw std::runtime_error(fmt::format("wall-clock seconds {} (must be finite and >= 0)", p.wall_seconds_before_));
     if (p.stage_ != PackStage::done) {
       // The controller's target and bound follow from the rung; the engine kept its damping.
       const PackStage stage = p.stage_;
