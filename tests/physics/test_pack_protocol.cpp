@@ -370,7 +370,8 @@ TEST(pack_progress_meter, a_resumed_run_rates_only_its_own_steps) {
   ASSERT_GT(steps_at_resume, 10 * (resumed.steps() - steps_at_resume));
   EXPECT_LE(line->steps_per_second, own_steps / lower_bound_seconds);
   EXPECT_GE(line->elapsed, 500.0 + lower_bound_seconds);
-  EXPECT_GE(meter.elapsed(), 500.0 + meter.elapsed_this_process());
+  const double this_process = meter.elapsed_this_process();  // read first: the clock moves on
+  EXPECT_GE(meter.elapsed(), 500.0 + this_process);
 }
 
 TEST(pack_protocol_resume, other_settings_or_damaged_bytes_are_rejected) {
