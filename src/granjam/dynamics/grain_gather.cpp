@@ -25,22 +25,7 @@ bool Engine<D>::gather_grains(std::size_t begin, std::size_t end, double history
   // +0: skipping the torque rows gives the same bits without reading them.
   const bool pair_torques = settings_.friction != 0.0;
   bool wall_runaway = false;
-  constexpr std::size_t kAhead = 8;
-  const std::size_t stride = contacts_.stride;
-  const double* slot_force = contacts_.force.data();
-  const double* slot_overlap = contacts_.overlap.data();
-  const double* slot_ncross = contacts_.normal_cross_tangential.data();
   for (std::size_t p = begin; p < end; ++p) {
-    if (p + kAhead < end) {
-      const std::size_t pa = p + kAhead;
-      for (std::size_t q = neighbors_.seconds_begin(pa); q < neighbors_.seconds_end(pa); ++q) {
-        const std::size_t s = neighbors_.second_slot(q);
-        for (int k = 0; k < D; ++k) __builtin_prefetch(slot_force + k * stride + s);
-        __builtin_prefetch(slot_overlap + s);
-        if (pair_torques)
-          for (int k = 0; k < ContactArrays<D>::A; ++k) __builtin_prefetch(slot_ncross + k * stride + s);
-      }
-    }
     Vec<D> force{};
     Angular<D> torque{};
     // Grain p's slots in increasing slot order, a fixed order: those where it is the second
