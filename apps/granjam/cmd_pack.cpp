@@ -148,9 +148,10 @@ void run(PackCommandOptions& o) {
   const PackResult<D> result = run_pack(*protocol, po, s, hooks);
   io::write_packing<D>(o.output, result.packing);
   if (!result.converged)
-    throw NotConvergedError(fmt::format(
-        "{}; the last state is in '{}' with static_reached = 0: raise --max-steps or the tolerances", result.failure,
-        o.output));
+    throw NotConvergedError(
+        fmt::format("{}; the last state is in '{}' with static_reached = 0: raise --max-steps or the tolerances",
+                    result.failure, o.output),
+        report.elapsed());
 
   const auto& results = result.ladder;
   nlohmann::json summary = {{"dim", D},

@@ -199,6 +199,9 @@ Outcome run_unit(const Campaign& c, const Unit& u) {
     out.ok = true;
   } catch (const InputError& e) {
     out.message = fmt::format("{}: {}", e.parameter(), e.what());
+  } catch (const NotConvergedError& e) {  // pack's total here too, so a resumed unit's earlier legs count
+    out.message = e.what();
+    pack_wall = e.wall_seconds();
   } catch (const std::exception& e) {
     out.message = e.what();
   }

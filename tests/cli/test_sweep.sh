@@ -180,5 +180,41 @@ fi
 "$granjam" sweep "$work/fails.toml" --retry-failed 2>"$err" >/dev/null
 if grep -q "1 failed unit(s) will be retried" "$err"; then passed=$((passed + 1)); else fail "--retry-failed: $(cat "$err")"; fi
 
+# --- a failed unit's wall time counts every leg. The unit fails at its step cap and keeps its
+# last checkpoint (written every 0.05 s); --retry-failed resumes that checkpoint, which lies within
+# one checkpoint interval of the cap, so the retry's own leg is short and the recorded time must
+# still hold the first leg's seconds.
+cat >"$work/failwall.toml" <<TOML
+[campaign]
+output = "failwall"
+checkpoint_every = 0.05
+[grid]
+max_steps = [60000]
+[pack]
+n = 300
+pressure = 1e6
+inertial_number = 1e-4
+threads = 1
+TOML
+"$granjam" sweep "$work/failwall.toml" --quiet 2>/dev/null
+"$granjam" sweep --status "$work/failwall" --json >"$work/failwall1.json"
+retry_start=$(date +%s.%N)
+"$granjam" sweep "$work/failwall.toml" --retry-failed --quiet 2>/dev/null
+retry_end=$(date +%s.%N)
+"$granjam" sweep --status "$work/failwall" --json >"$out"
+if $python -c '
+import json, sys
+first = json.load(open(sys.argv[1]))["units"][0]
+second = json.load(open(sys.argv[2]))["units"][0]
+retry = float(sys.argv[4]) - float(sys.argv[3])
+assert first["status"] == "failed" and second["status"] == "failed" and second["attempts"] == 2, (first, second)
+assert retry < 0.5 * first["wall_seconds"], ("the retry was not short, the test cannot tell", retry, first)
+assert second["wall_seconds"] >= 0.8 * first["wall_seconds"], ("only the last leg counted", retry, first, second)
+' "$work/failwall1.json" "$out" "$retry_start" "$retry_end"; then
+  passed=$((passed + 1))
+else
+  fail "a failed unit resumed by --retry-failed: its wall_seconds does not count the first leg"
+fi
+
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

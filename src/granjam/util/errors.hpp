@@ -1,6 +1,7 @@
 // Error types that cross the engine/CLI boundary.
 #pragma once
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -30,6 +31,14 @@ class BlowUpError : public std::runtime_error {
 class NotConvergedError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  /// With the wall-clock seconds the run took, every leg of a resumed run (granjam sweep records
+  /// them for a failed unit).
+  NotConvergedError(const std::string& what, double wall_seconds)
+      : std::runtime_error(what), wall_seconds_(wall_seconds) {}
+  std::optional<double> wall_seconds() const { return wall_seconds_; }
+
+ private:
+  std::optional<double> wall_seconds_;
 };
 
 /// A file's contents do not match its stored checksum, or it has none where one was asked for
