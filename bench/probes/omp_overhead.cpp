@@ -11,7 +11,9 @@ int main() {
   const auto t0 = std::chrono::steady_clock::now();
   for (int r = 0; r < kReps; ++r) {
 #pragma omp parallel
-    { sink = sink + 1.0; }
+    {
+      if (omp_get_thread_num() == 0) sink = sink + 1.0;  // one writer: no data race
+    }
   }
   const auto t1 = std::chrono::steady_clock::now();
 #pragma omp parallel

@@ -8,9 +8,9 @@
 #include "support/dimensions.hpp"
 #include "support/temp_dir.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
-#include <chrono>
 #include <limits>
 #include <map>
 #include <thread>
