@@ -95,7 +95,7 @@ void run(const SimulateOptions& o) {
   std::size_t sliding = 0;
   const auto& pair_state = engine.contacts();
   for (std::size_t s = 0; s < pair_state.count; ++s)
-    sliding += (pair_state.overlap[s] > 0.0 && pair_state.sliding[s] != 0.0) ? 1 : 0;
+    sliding += (pair_state.overlap[s] > 0.0 && pair_state.sliding_of(s)) ? 1 : 0;
   const double largest_overlap = max_overlap(engine);
   const Stress<D> sigma = stress(engine);
   const KineticEnergy kinetic = kinetic_energy(engine.particles());

@@ -127,7 +127,7 @@ TYPED_TEST(fire_chain, compressed_chain_relaxes_to_equal_spacings_and_hertz_forc
   ASSERT_EQ(e.contacts().count, static_cast<std::size_t>(kGrains));
   for (std::size_t c = 0; c < e.contacts().count; ++c) {
     EXPECT_NEAR(e.contacts().overlap[c], overlap, 1e-6 * overlap);
-    EXPECT_NEAR(e.contacts().normal_force[c], f_hertz, 1e-5 * f_hertz);
+    EXPECT_NEAR(e.contacts().normal_force_of(c), f_hertz, 1e-5 * f_hertz);
   }
 }
 

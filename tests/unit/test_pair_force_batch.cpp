@@ -65,8 +65,10 @@ struct PairSystem {
 };
 
 /// `split`, if given, shares the blocks between the threads of the loop (util/balanced_split.hpp).
+/// `equal_grains`: every grain of radius 50 um, so the pairs share one R* and m* row
+/// (ContactArrays::uniform_pair_constants); otherwise radii from 35 to 65 um.
 template <int D>
-void batch_equals_scalar_law(double mu, std::size_t pairs, BalancedSplit* split = nullptr) {
+void batch_equals_scalar_law(double mu, std::size_t pairs, BalancedSplit* split = nullptr, bool equal_grains = false) {
   std::mt19937_64 rng(20261212 + D + pairs);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double box_length = 1e-3;
@@ -94,8 +96,8 @@ void batch_equals_scalar_law(double mu, std::size_t pairs, BalancedSplit* split 
     const int i = static_cast<int>(2 * s), j = i + 1;
     first[s] = i;
     second[s] = j;
-    radius[i] = 50e-6 * (0.7 + 0.6 * unit(rng));
-    radius[j] = 50e-6 * (0.7 + 0.6 * unit(rng));
+    radius[i] = equal_grains ? 50e-6 : 50e-6 * (0.7 + 0.6 * unit(rng));
+    radius[j] = equal_grains ? 50e-6 : 50e-6 * (0.7 + 0.6 * unit(rng));
     mass[i] = sphere_mass(radius[i], 2500.0);
     mass[j] = sphere_mass(radius[j], 2500.0);
     Vec<D> dir;
@@ -120,6 +122,7 @@ void batch_equals_scalar_law(double mu, std::size_t pairs, BalancedSplit* split 
   PairForceInputs<D> in = sys.inputs(box, mu, 0.3, dt);
   in.split = split;
   ContactArrays<D> c = sys.zero_contacts();
+  EXPECT_EQ(c.uniform_pair_constants, equal_grains);
   // Loaded springs on two thirds of the pairs (a third of them beyond the Coulomb cap).
   std::vector<TangentialHistory<D>> before(pairs);
   for (std::size_t s = 0; s < pairs; ++s) {
@@ -139,7 +142,8 @@ void batch_equals_scalar_law(double mu, std::size_t pairs, BalancedSplit* split 
     const double reach = radius[i] + radius[j];
     if (!(dot(r, r) < reach * reach)) {
       EXPECT_EQ(c.overlap[s], 0.0) << s;
-      EXPECT_EQ(c.normal_force[s], 0.0) << s;
+      EXPECT_EQ(c.normal_force_of(s), 0.0) << s;
+      EXPECT_FALSE(c.sliding_of(s)) << s;  // +0, not -0
       EXPECT_EQ(c.history(s).contact_radius, 0.0) << s;
       for (int k = 0; k < D; ++k) EXPECT_EQ(c.force_on_first(s)[k], 0.0) << s;
       continue;
@@ -153,9 +157,9 @@ void batch_equals_scalar_law(double mu, std::size_t pairs, BalancedSplit* split 
     const ContactForce<D> f = hertz_mindlin_contact(in.law, k, dt, h);
     sliding += f.sliding ? 1 : 0;
     const Vec<D> expected_force = f.tangential_force - f.normal_force * k.normal;
-    EXPECT_TRUE(same_bits(c.normal_force[s], f.normal_force)) << s << ": " << c.normal_force[s] << " vs " << f.normal_force;
+    EXPECT_TRUE(same_bits(c.normal_force_of(s), f.normal_force)) << s << ": " << c.normal_force_of(s) << " vs " << f.normal_force;
     EXPECT_TRUE(same_bits(c.overlap[s], k.overlap)) << s;
-    EXPECT_EQ(c.sliding[s] != 0.0, f.sliding) << s;
+    EXPECT_EQ(c.sliding_of(s), f.sliding) << s;
     for (int a = 0; a < D; ++a) {
       EXPECT_TRUE(same_bits(c.force_on_first(s)[a], expected_force[a])) << s << " component " << a;
       EXPECT_TRUE(same_bits(c.history(s).elastic_force[a], h.elastic_force[a])) << s << " component " << a;
@@ -190,6 +194,17 @@ TEST(PairForceBatch, PartialBlocksAndPadding) {
   for (std::size_t pairs : {1u, 7u, 9u, 127u, 129u}) {
     batch_equals_scalar_law<3>(0.3, pairs);
     batch_equals_scalar_law<2>(0.3, pairs);
+  }
+}
+
+// Equal grains: every block reads the one row of R* and m*, with the scalar law's bits, in full
+// and partial blocks.
+TEST(PairForceBatch, EqualGrainsShareOneRowOfPairConstants) {
+  for (std::size_t pairs : {7u, 129u, 1000u}) {
+    for (double mu : {0.0, 0.3, std::numeric_limits<double>::infinity()}) {
+      batch_equals_scalar_law<3>(mu, pairs, nullptr, true);
+      batch_equals_scalar_law<2>(mu, pairs, nullptr, true);
+    }
   }
 }
 

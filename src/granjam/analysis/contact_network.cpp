@@ -43,9 +43,9 @@ ContactNetwork<D> network_from_engine(const Engine<D>& e) {
     const auto i = static_cast<std::uint32_t>(nb.first(s));
     const auto j = static_cast<std::uint32_t>(nb.second(s));
     net.pairs.push_back({i, j});
-    net.normal_force.push_back(c.normal_force[s]);
+    net.normal_force.push_back(c.normal_force_of(s));
     net.tangential_force.push_back(slot_tangential_force(e, s));
-    net.sliding.push_back(c.sliding[s] != 0.0 ? 1 : 0);
+    net.sliding.push_back(c.sliding_of(s) ? 1 : 0);
   }
   return net;
 }

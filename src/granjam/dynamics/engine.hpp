@@ -166,7 +166,7 @@ template <int D>
 Vec<D> slot_tangential_force(const Engine<D>& e, std::size_t s) {
   const auto& x = e.particles().position;
   const Vec<D> r = e.box().minimum_image(x[e.neighbors().second(s)] - x[e.neighbors().first(s)]);
-  return e.contacts().force_on_first(s) + e.contacts().normal_force[s] * (r * (1.0 / norm(r)));
+  return e.contacts().force_on_first(s) + e.contacts().normal_force_of(s) * (r * (1.0 / norm(r)));
 }
 
 extern template class Engine<2>;

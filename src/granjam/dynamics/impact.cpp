@@ -81,10 +81,10 @@ ImpactResult run_impact(const ImpactSetup& s) {
     return wall ? r1 - (walls[0].position - x[0][0]) : r1 + r2 - norm(engine.box().minimum_image(x[1] - x[0]));
   };
   auto normal_force = [&] {
-    return wall ? engine.wall_contact(0, 0).normal_force : (engine.contacts().count == 0 ? 0.0 : engine.contacts().normal_force[0]);
+    return wall ? engine.wall_contact(0, 0).normal_force : (engine.contacts().count == 0 ? 0.0 : engine.contacts().normal_force_of(0));
   };
   auto sliding = [&] {
-    return wall ? engine.wall_contact(0, 0).sliding : (engine.contacts().count != 0 && engine.contacts().sliding[0] != 0.0);
+    return wall ? engine.wall_contact(0, 0).sliding : (engine.contacts().count != 0 && engine.contacts().sliding_of(0));
   };
   auto relative_normal_velocity = [&] {
     const auto& v = engine.particles().velocity;

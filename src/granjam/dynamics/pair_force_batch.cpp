@@ -11,6 +11,7 @@ namespace {
 
 constexpr std::size_t kBlockPairs = 128;  ///< listed pairs per block (a multiple of kLaneWidth)
 static_assert(kBlockPairs % kLaneWidth == 0);
+static_assert(kBlockPairs <= ContactArrays<3>::kUniformRow);
 
 /// The kinematic inputs of one block's pairs as structure of arrays (one row per component, one
 /// column per lane), plus the outputs that must not overwrite the contact arrays before the
@@ -36,9 +37,8 @@ struct ContactRows {
   static constexpr int A = ContactArrays<D>::A;
   double* force[D];
   double* normal_cross_tangential[A];
-  double* normal_force;
+  double* signed_normal_force;
   double* overlap;
-  double* sliding;
   double* spring[D];
   double* spring_radius;
   const double* radius_eff;
@@ -50,12 +50,12 @@ struct ContactRows {
       spring[k] = c.spring.data() + k * c.stride + begin;
     }
     for (int k = 0; k < A; ++k) normal_cross_tangential[k] = c.normal_cross_tangential.data() + k * c.stride + begin;
-    normal_force = c.normal_force.data() + begin;
+    signed_normal_force = c.signed_normal_force.data() + begin;
     overlap = c.overlap.data() + begin;
-    sliding = c.sliding.data() + begin;
     spring_radius = c.spring_radius.data() + begin;
-    radius_eff = c.radius_eff.data() + begin;
-    mass_eff = c.mass_eff.data() + begin;
+    const std::size_t constants_begin = c.uniform_pair_constants ? 0 : begin;
+    radius_eff = c.radius_eff.data() + constants_begin;
+    mass_eff = c.mass_eff.data() + constants_begin;
   }
 };
 
@@ -121,9 +121,9 @@ GRANJAM_INLINE void evaluate_lane(PairBatch<D>& b, const ContactRows<D>& c, std:
   const ContactForce<D> f = hertz_mindlin_law<D, F>(law, kin, dt, twist, h);
   store_vec<D>(c.force, l, select(touching, f.tangential_force - f.normal_force * kin.normal));
   store_angular<D>(c.normal_cross_tangential, l, select(touching, cross(kin.normal, f.tangential_force)));
-  c.normal_force[l] = select(touching, f.normal_force);
+  // F_n and the sliding flag in one row (ContactArrays::signed_normal_force).
+  c.signed_normal_force[l] = select(touching, ContactArrays<D>::signed_normal(f.normal_force, f.sliding));
   c.overlap[l] = select(touching, kin.overlap);
-  c.sliding[l] = (touching & f.sliding) ? 1.0 : 0.0;
   store_vec<D>(b.new_spring, l, select(touching, h.elastic_force));
   b.new_spring_radius[l] = select(touching, h.contact_radius);
   const double smaller = radius_i < radius_j ? radius_i : radius_j;

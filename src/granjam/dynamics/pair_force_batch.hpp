@@ -12,6 +12,7 @@
 // the bits do not depend on the blocks a thread takes, nor on the number of threads.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -47,14 +48,20 @@ struct ContactArrays {
   using Array = std::vector<double, AlignedAllocator<double>>;  ///< 64-byte aligned, as are the rows
   Array force;                    ///< D rows: F on the first grain
   Array normal_cross_tangential;  ///< A rows: n x F_t (M8)
-  Array normal_force;             ///< F_n >= 0
+  /// F_n >= 0 with its sign bit set when the pair is at the Coulomb cap (sliding; -0.0 for a
+  /// sliding pair whose F_n is 0): one row for both, read through normal_force_of and sliding_of.
+  Array signed_normal_force;
   Array overlap;                  ///< delta; 0 when the pair does not touch
-  Array sliding;                  ///< 1 at the Coulomb cap, else 0
   Array spring;                   ///< D rows: the Mindlin spring's elastic force
   Array spring_radius;            ///< its contact radius; 0 marks no history
   // Constants of the pair, set when the list is built (set_pair_constants):
-  Array radius_eff;  ///< R* = R_i R_j / (R_i + R_j)
-  Array mass_eff;    ///< m* = m_i m_j / (m_i + m_j)
+  Array radius_eff;  ///< R* = R_i R_j / (R_i + R_j), one per pair, or kUniformRow copies of it
+  Array mass_eff;    ///< m* = m_i m_j / (m_i + m_j), likewise
+  /// Every listed pair has the same R* and m* (equal grains): radius_eff and mass_eff then hold
+  /// kUniformRow copies of them, which every block reads (they stay in cache) instead of two
+  /// per-pair rows from memory. Same values, so the same bits.
+  bool uniform_pair_constants = false;
+  static constexpr std::size_t kUniformRow = 128;  ///< at least the pairs of one block
 
   /// m listed pairs, every entry zero.
   void assign_zero(std::size_t m) {
@@ -70,28 +77,45 @@ struct ContactArrays {
     spring.assign(D * stride, 0.0);
     spring_radius.assign(stride, 0.0);
   }
-  /// Everything but the springs, zero, for the current count.
+  /// Everything but the springs and the pair constants (set_pair_constants), zero, for the
+  /// current count.
   void assign_state_zero() {
     force.assign(D * stride, 0.0);
     normal_cross_tangential.assign(A * stride, 0.0);
-    normal_force.assign(stride, 0.0);
+    signed_normal_force.assign(stride, 0.0);
     overlap.assign(stride, 0.0);
-    sliding.assign(stride, 0.0);
-    radius_eff.assign(stride, 1.0);  // padding stays finite
-    mass_eff.assign(stride, 1.0);
   }
   /// Frees everything but the springs (a list rebuild carries only those; the forces are
   /// recomputed right after).
   void release_all_but_springs() {
-    for (Array* a : {&force, &normal_cross_tangential, &normal_force, &overlap, &sliding, &radius_eff, &mass_eff}) Array().swap(*a);
+    for (Array* a : {&force, &normal_cross_tangential, &signed_normal_force, &overlap, &radius_eff, &mass_eff}) Array().swap(*a);
   }
-  /// R* and m* of every listed pair (first[s], second[s]).
+  /// R* and m* of every listed pair (first[s], second[s]); one row of them when all pairs are
+  /// alike (uniform_pair_constants).
   void set_pair_constants(const int* first, const int* second, const double* radius, const double* mass) {
+    bool uniform = count > 0;
+    for (std::size_t s = 0; s < count && uniform; ++s)
+      uniform = radius[first[s]] == radius[first[0]] && radius[second[s]] == radius[first[0]] &&
+                mass[first[s]] == mass[first[0]] && mass[second[s]] == mass[first[0]];
+    if (uniform) {
+      const double r = radius[first[0]], m = mass[first[0]];
+      Array(kUniformRow, effective_harmonic(r, r)).swap(radius_eff);
+      Array(kUniformRow, effective_harmonic(m, m)).swap(mass_eff);
+      uniform_pair_constants = true;
+      return;
+    }
+    Array(stride, 1.0).swap(radius_eff);  // padding stays finite
+    Array(stride, 1.0).swap(mass_eff);
     for (std::size_t s = 0; s < count; ++s) {
       radius_eff[s] = effective_harmonic(radius[first[s]], radius[second[s]]);
       mass_eff[s] = effective_harmonic(mass[first[s]], mass[second[s]]);
     }
+    uniform_pair_constants = false;
   }
+  double normal_force_of(std::size_t s) const { return std::fabs(signed_normal_force[s]); }
+  bool sliding_of(std::size_t s) const { return std::signbit(signed_normal_force[s]); }
+  /// The signed_normal_force entry of a pair: F_n, negated when it slides.
+  static double signed_normal(double normal_force, bool sliding) { return sliding ? -normal_force : normal_force; }
   Vec<D> force_on_first(std::size_t s) const {
     Vec<D> f;
     for (int k = 0; k < D; ++k) f[k] = force[k * stride + s];
@@ -105,7 +129,7 @@ struct ContactArrays {
     }
   }
   ContactSlot<D> slot(std::size_t s) const {
-    return ContactSlot<D>{force_on_first(s), normal_cross_tangential_of(s), normal_force[s], overlap[s], sliding[s] != 0.0};
+    return ContactSlot<D>{force_on_first(s), normal_cross_tangential_of(s), normal_force_of(s), overlap[s], sliding_of(s)};
   }
   TangentialHistory<D> history(std::size_t s) const {
     TangentialHistory<D> h;
@@ -124,9 +148,8 @@ struct ContactArrays {
     } else {
       normal_cross_tangential[s] = c.normal_cross_tangential;
     }
-    normal_force[s] = c.normal_force;
+    signed_normal_force[s] = signed_normal(c.normal_force, c.sliding);
     overlap[s] = c.overlap;
-    sliding[s] = c.sliding ? 1.0 : 0.0;
   }
   /// One ContactSlot and one TangentialHistory per listed pair (the checkpoint's records and the
   /// engine's slots() view).
@@ -147,8 +170,8 @@ struct ContactArrays {
     }
   }
   std::size_t memory_bytes() const {
-    return sizeof(double) * (force.capacity() + normal_cross_tangential.capacity() + normal_force.capacity() +
-                             overlap.capacity() + sliding.capacity() + spring.capacity() + spring_radius.capacity() +
+    return sizeof(double) * (force.capacity() + normal_cross_tangential.capacity() + signed_normal_force.capacity() +
+                             overlap.capacity() + spring.capacity() + spring_radius.capacity() +
                              radius_eff.capacity() + mass_eff.capacity());
   }
 };

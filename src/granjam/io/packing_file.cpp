@@ -634,7 +634,7 @@ PackingContacts<D> contacts_from_engine(const Engine<D>& e) {
       std::swap(i, j);
       ft = -ft;
     }
-    items.push_back(Item{i, j, engine_contacts.normal_force[s], ft, engine_contacts.sliding[s] != 0.0});
+    items.push_back(Item{i, j, engine_contacts.normal_force_of(s), ft, engine_contacts.sliding_of(s)});
   }
   std::sort(items.begin(), items.end(),
             [](const Item& x, const Item& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
