@@ -9,6 +9,19 @@ set -u
 granjam=$1
 source "$(dirname "$0")/cli_lib.sh"
 
+# Every run here is bounded: a campaign that hangs, or a unit that never settles, fails this test
+# with the phase it was in, well inside CTest's limit, instead of running into that limit with
+# nothing said. The units settle in about 3e4 steps (1-2 s each); max_steps caps them at 2e6.
+limit=150
+phase() { echo "test_sweep: $(date +%T) $*"; }
+# gj ARGS...: granjam ARGS under the time limit; a run past it is reported as a failure.
+gj() {
+  timeout -k 10 "$limit" "$granjam" "$@"
+  local rc=$?
+  [ "$rc" -eq 124 ] || [ "$rc" -eq 137 ] && fail "'granjam $*' ran past ${limit} s (exit $rc)"
+  return "$rc"
+}
+
 # campaign NAME OUTPUT [EXTRA TOML LINES for [pack]]: a 4-unit campaign file.
 campaign() {
   cat >"$work/$1.toml" <<TOML
@@ -25,11 +38,13 @@ n = 150
 pressure = 1e6
 inertial_number = 1e-3
 threads = 1
+max_steps = 2000000
 ${3:-}
 TOML
 }
 
 # --- bad campaign files
+phase "bad campaign files"
 bad() {  # bad NAME NEEDLE CONTENT
   printf '%s\n' "$3" >"$work/$1.toml"
   expect_error 2 "$2" sweep "$work/$1.toml"
@@ -49,9 +64,10 @@ expect_error 2 "--status" sweep --status "$work"
 if ls "$work" | grep -q -v '\.toml$'; then fail "bad campaigns left $(ls "$work" | grep -v '\.toml$')"; else passed=$((passed + 1)); fi
 
 # --- the reference: one process, uninterrupted
+phase "the reference campaign"
 campaign ref ref
-if "$granjam" sweep "$work/ref.toml" --quiet && [ "$(ls "$work/ref/units/"*.h5 | wc -l)" -eq 4 ] &&
-  "$granjam" sweep --status "$work/ref" --json >"$out" && $python -c '
+if gj sweep "$work/ref.toml" --quiet && [ "$(ls "$work/ref/units/"*.h5 | wc -l)" -eq 4 ] &&
+  gj sweep --status "$work/ref" --json >"$out" && $python -c '
 import json, sys
 j = json.load(open(sys.argv[1]))
 assert j["done"] == 4 and j["total"] == 4 and j["failed"] == 0, j
@@ -70,7 +86,7 @@ same_as_ref() {  # same_as_ref DIR WHAT
   [ "$ok" -eq 1 ] && passed=$((passed + 1))
 }
 done_once() {  # done_once DIR WHAT: every unit done, exactly one completion each
-  "$granjam" sweep --status "$1" --json >"$out" && $python -c '
+  gj sweep --status "$1" --json >"$out" && $python -c '
 import json, sys
 j = json.load(open(sys.argv[1]))
 assert j["done"] == 4 and all(u["completions"] == 1 for u in j["units"]), [(u["name"], u["status"], u["completions"]) for u in j["units"]]
@@ -78,14 +94,16 @@ assert j["done"] == 4 and all(u["completions"] == 1 for u in j["units"]), [(u["n
 }
 
 # --- a second coordinator on the same directory is refused
+phase "a second coordinator"
 campaign lock lockdir
-"$granjam" sweep "$work/lock.toml" --quiet &
+gj sweep "$work/lock.toml" --quiet &
 pid=$!
 sleep 0.5
 expect_error 2 "in use by another granjam sweep" sweep "$work/lock.toml"
 wait "$pid"
 
 # --- kill -9 the whole (serial) job at random moments, then finish: the same bits
+phase "kill -9 and rerun"
 campaign killed killed
 # Each kill lands inside a unit: once some unit has a checkpoint (it is running; the file goes
 # when it finishes), after a random further delay. A kill at a fixed random time could miss every
@@ -102,7 +120,7 @@ for k in 1 2 3; do
   kill -KILL "$pid" 2>/dev/null
   wait "$pid" 2>/dev/null
 done
-"$granjam" sweep "$work/killed.toml" --quiet || fail "the rerun after kills exited $?"
+gj sweep "$work/killed.toml" --quiet || fail "the rerun after kills exited $?"
 same_as_ref "$work/killed" "kill -9 and rerun"
 done_once "$work/killed" "kill -9 and rerun"
 # The kills did interrupt units (started more often than the 4 units).
@@ -117,15 +135,17 @@ if command -v mpirun >/dev/null && "$granjam" sweep --help | grep -q . && [ -n "
   root=()
   [ "$(id -u)" -eq 0 ] && root=(--allow-run-as-root)
   for np in 2 3; do  # one worker, then two sharing the units
-    mpi=(mpirun -np "$np" --oversubscribe "${root[@]}")
+    phase "mpirun -np $np"
+    mpi=(timeout -k 10 "$limit" mpirun -np "$np" --oversubscribe "${root[@]}")
     campaign "mpi$np" "mpi$np"
     if "${mpi[@]}" "$granjam" sweep "$work/mpi$np.toml" --quiet >/dev/null 2>"$err"; then
       same_as_ref "$work/mpi$np" "mpirun -np $np"
       done_once "$work/mpi$np" "mpirun -np $np"
     else
-      fail "mpirun -np $np sweep: $(tail -3 "$err")"
+      fail "mpirun -np $np sweep (exit $?; 124 or 137: ran past ${limit} s): $(tail -3 "$err")"
     fi
   done
+  phase "one MPI rank killed"
   campaign mpikill mpikill
   for k in 1 2; do
     "${mpi[@]}" "$granjam" sweep "$work/mpikill.toml" --quiet >/dev/null 2>&1 &
@@ -136,7 +156,8 @@ if command -v mpirun >/dev/null && "$granjam" sweep --help | grep -q . && [ -n "
     [ -n "$victim" ] && kill -KILL "$victim"
     wait "$pid" 2>/dev/null
   done
-  "${mpi[@]}" "$granjam" sweep "$work/mpikill.toml" --quiet >/dev/null 2>&1 || fail "mpirun rerun after a killed rank exited $?"
+  "${mpi[@]}" "$granjam" sweep "$work/mpikill.toml" --quiet >/dev/null 2>&1 ||
+    fail "mpirun rerun after a killed rank exited $? (124 or 137: ran past ${limit} s)"
   same_as_ref "$work/mpikill" "one rank killed and rerun"
   done_once "$work/mpikill" "one rank killed and rerun"
 else
@@ -144,8 +165,9 @@ else
 fi
 
 # --- granjam analyze and granjam reproduce read campaign directories
-if "$granjam" analyze "$work/ref" --out "$work/an" >/dev/null && grep -q '"z_c"' "$work/an/summary.json" &&
-  "$granjam" reproduce --campaign "$work/ref" --out "$work/rc" --no-figures --quiet &&
+phase "analyze and reproduce a campaign directory"
+if gj analyze "$work/ref" --out "$work/an" >/dev/null && grep -q '"z_c"' "$work/an/summary.json" &&
+  gj reproduce --campaign "$work/ref" --out "$work/rc" --no-figures --quiet &&
   grep -q "| kappa_inf | 3 | d3_p1e+06 |" "$work/rc/report.md" && grep -q "| d3_p1e+06 | 4 |" "$work/rc/report.md"; then
   passed=$((passed + 1))
 else
@@ -158,26 +180,27 @@ campaign other ref "restitution = 0.7"
 expect_error 2 "made with other settings" sweep "$work/other.toml"
 
 # --- failed units are recorded, the campaign goes on, --retry-failed reruns them
+phase "failed units and --retry-failed"
 cat >"$work/fails.toml" <<TOML
 [campaign]
 output = "fails"
 [grid]
-max_steps = [20, 200000000]
+max_steps = [20, 2000000]
 [pack]
 n = 150
 pressure = 1e6
 inertial_number = 1e-3
 threads = 1
 TOML
-"$granjam" sweep "$work/fails.toml" --quiet 2>"$err"
+gj sweep "$work/fails.toml" --quiet 2>"$err"
 rc=$?
-if [ "$rc" -eq 4 ] && "$granjam" sweep --status "$work/fails" >"$out" && grep -q "failed: max_steps20" "$out" &&
+if [ "$rc" -eq 4 ] && gj sweep --status "$work/fails" >"$out" && grep -q "failed: max_steps20" "$out" &&
   grep -q "1 done, 0 running, 0 pending, 1 failed" "$out"; then
   passed=$((passed + 1))
 else
   fail "failing unit: exit $rc, $(cat "$out" "$err" | head -c 400)"
 fi
-"$granjam" sweep "$work/fails.toml" --retry-failed 2>"$err" >/dev/null
+gj sweep "$work/fails.toml" --retry-failed 2>"$err" >/dev/null
 if grep -q "1 failed unit(s) will be retried" "$err"; then passed=$((passed + 1)); else fail "--retry-failed: $(cat "$err")"; fi
 
 # --- a failed unit's wall time counts every leg. The unit fails at its step cap and keeps its
@@ -196,12 +219,13 @@ pressure = 1e6
 inertial_number = 1e-4
 threads = 1
 TOML
-"$granjam" sweep "$work/failwall.toml" --quiet 2>/dev/null
-"$granjam" sweep --status "$work/failwall" --json >"$work/failwall1.json"
+phase "a failed unit's wall time"
+gj sweep "$work/failwall.toml" --quiet 2>/dev/null
+gj sweep --status "$work/failwall" --json >"$work/failwall1.json"
 retry_start=$(date +%s.%N)
-"$granjam" sweep "$work/failwall.toml" --retry-failed --quiet 2>/dev/null
+gj sweep "$work/failwall.toml" --retry-failed --quiet 2>/dev/null
 retry_end=$(date +%s.%N)
-"$granjam" sweep --status "$work/failwall" --json >"$out"
+gj sweep --status "$work/failwall" --json >"$out"
 if $python -c '
 import json, sys
 first = json.load(open(sys.argv[1]))["units"][0]
