@@ -129,6 +129,7 @@ const std::map<std::string, Setter>& setters() {
     optional_number("phi_init", [](PackCall& c) -> std::optional<double>& { return c.o.phi_init; });
     optional_number("pressure", [](PackCall& c) -> std::optional<double>& { return c.o.pressure; });
     optional_number("background_damping", [](PackCall& c) -> std::optional<double>& { return c.o.background_damping; });
+    optional_number("time_step", [](PackCall& c) -> std::optional<double>& { return c.o.time_step; });
     optional_number("youngs_modulus", [](PackCall& c) -> std::optional<double>& { return c.youngs_modulus; });
     optional_number("shear_modulus", [](PackCall& c) -> std::optional<double>& { return c.shear_modulus; });
     t["dim"] = [](PackCall& c, const std::string& n, py::handle v) { c.o.dim = checked_int<int>(n, v); };
@@ -332,7 +333,7 @@ size_ratio=1, polydispersity=0, restitution=0.5, damping_coefficient=None, skin=
 youngs_modulus=None / shear_modulus=None (29e9), poisson=0.2, density=2500, inertial_number=1e-4,
 controller_gain=1, controller_floor=0.1, background_damping=None, relaxation='auto', force_tolerance=1e-4,
 torque_tolerance=1e-4, kinetic_tolerance=1e-12, pressure_tolerance=1e-2, force_threshold=1e-6,
-rattler_min_contacts=None, control_interval=50, check_interval=1000, max_steps=200000000,
+rattler_min_contacts=None, control_interval=50, check_interval=1000, max_steps=200000000, time_step=None,
 threads=None (OpenMP default; the result does not depend on it),
 progress=None (called with a dict every progress_every=2.0 seconds of wall time).
 A bad value raises InputError (a ValueError) naming the keyword; a run that reaches max_steps

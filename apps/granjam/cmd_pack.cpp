@@ -166,7 +166,8 @@ void run(PackCommandOptions& o) {
                             {"wall_seconds_this_process", report.elapsed_this_process()},
                             {"resumed", o.resume},
                             {"rattler_min_contacts", s.criteria.rattler_min_contacts},
-                            {"inertial_number_bound", s.inertial_number}};
+                            {"inertial_number_bound", s.inertial_number},
+                            {"time_step_fixed", s.time_step ? nlohmann::json(*s.time_step) : nlohmann::json(nullptr)}};
   for (const RungResult& r : results) summary["ladder"].push_back(rung_json(r));
 
   if (result.jamming_point) {
@@ -250,6 +251,9 @@ void register_pack(CLI::App& app) {
   cmd->add_option("--check-interval", o->pack.check_interval, "steps between checks of the static criteria")
       ->capture_default_str();
   cmd->add_option("--max-steps", o->pack.max_steps, "cap on the steps after the gas")->capture_default_str();
+  cmd->add_option("--time-step", o->pack.time_step,
+                  "fixed time step [s] instead of the advisor's (e.g. another code's); stops if a contact oscillation "
+                  "gets fewer than 10 steps");
   add_threads_option(*cmd, o->threads);
   cmd->add_flag("--json", o->json, "print one JSON object");
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");

@@ -206,6 +206,8 @@ expect_error 2 "--resume" pack --n 300 --pressure 1e5 -o "$work/p.h5" --resume
 expect_error 2 "--size-ratio" pack --n 300 --pressure 1e5 --size-ratio 0.5 -o "$work/p.h5"
 expect_error 2 "--mu" pack --n 300 --pressure 1e5 --mu -0.1 -o "$work/p.h5"
 expect_error 2 "--check-interval" pack --n 300 --pressure 1e5 --check-interval 75 -o "$work/p.h5"
+expect_error 2 "--time-step" pack --n 300 --pressure 1e5 --time-step -1e-9 -o "$work/p.h5"
+expect_error 2 "--time-step" pack --n 300 --pressure 1e5 --time-step 1e-6 -o "$work/p.h5"  # above the Rayleigh time
 if [ -n "$(ls "$work")" ]; then fail "pack with bad input left files: $(ls "$work")"; else passed=$((passed + 1)); fi
 
 # pack: a run killed with SIGKILL after a checkpoint, resumed (on another thread count), writes

@@ -19,6 +19,8 @@
 #include "granjam/analysis/contact_network.hpp"
 #include "granjam/contact/hertz_mindlin.hpp"
 #include "granjam/contact/restitution_map.hpp"
+#include "granjam/dynamics/observables.hpp"
+#include "granjam/dynamics/time_step_advisor.hpp"
 #include "granjam/io/binary_stream.hpp"
 #include "granjam/io/packing_file.hpp"
 #include "granjam/protocol/frictionless_gas.hpp"
@@ -386,6 +388,41 @@ TEST(pack_protocol_resume, other_settings_or_damaged_bytes_are_rejected) {
   EXPECT_THROW((void)PackProtocol<2>::resume(s, bytes), InputError);
 }
 
+// --time-step: the engine integrates with exactly the given dt from the first interval on, and a
+// dt that resolves the loaded contacts in fewer than kMinStepsPerOscillation steps stops the run
+// with a message naming the option. The advisor's dt at the end of an advised run is t_k / 50 of
+// the loaded packing (the oscillation bound, checked against the advice of its overlap), so 8
+// times it gives t_k / dt = 6.25 steps by the time the packing carries the target pressure, while
+// velocity Verlet is still stable there (omega dt = 0.5 < 2).
+TEST(pack_protocol_time_step, a_fixed_step_is_used_and_too_coarse_a_step_stops_the_run) {
+  PackProtocolSettings s = settings<3>(0.3, 1e-5);
+  const GasState<3> gas = small_gas<3>(200, 5);
+  const PackProtocol<3> advised = run_to_end(PackProtocol<3>(s, gas));
+  ASSERT_TRUE(advised.finished());
+  const double advised_dt = advised.engine().time_step();
+  const TimeStepAdvice advice =
+      advise_time_step(Material::glass(), kRadius, 0.0, max_overlap(advised.engine()));
+  ASSERT_NEAR(advised_dt, advice.oscillation_time / kStepsPerCollision, 1e-3 * advised_dt);
+
+  s.time_step = 0.5 * advised_dt;
+  PackProtocol<3> fine(s, gas);
+  fine.advance();
+  EXPECT_EQ(fine.engine().time_step(), 0.5 * advised_dt);
+  EXPECT_NE(fine.checkpoint().find(" dt "), std::string::npos);  // part of the settings a resume must match
+  EXPECT_THROW((void)PackProtocol<3>::resume(settings<3>(0.3, 1e-5), fine.checkpoint()), InputError);
+
+  s.time_step = 8.0 * advised_dt;
+  s.max_steps = 4 * advised.steps();  // without the check the run goes on, far slower than the advised one
+  PackProtocol<3> coarse(s, gas);
+  try {
+    while (!coarse.finished() && !coarse.step_cap_reached()) coarse.advance();
+    ADD_FAILURE() << "a step of 8 times the advisor's ran on to step " << coarse.steps();
+  } catch (const BlowUpError& e) {
+    EXPECT_NE(std::string(e.what()).find("--time-step"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("step "), std::string::npos) << e.what();
+  }
+}
+
 TEST(pack_protocol_settings, bad_values_name_their_option) {
   auto expect_option = [](PackProtocolSettings s, const std::string& option) {
     try {
@@ -414,6 +451,11 @@ TEST(pack_protocol_settings, bad_values_name_their_option) {
   bad = s;
   bad.relaxation = RelaxationMethod::fire;  // FIRE minimises an energy: mu = 0 only
   expect_option(bad, "--relaxation");
+  bad = s;
+  bad.time_step = 0.0;
+  expect_option(bad, "--time-step");
+  bad.time_step = std::numeric_limits<double>::infinity();
+  expect_option(bad, "--time-step");
 }
 
 }  // namespace

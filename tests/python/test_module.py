@@ -277,6 +277,15 @@ def test_not_converged_carries_the_last_state():
     assert last.metadata["static_reached"] == 0 and last.metadata["steps"] == 1000 and last.n == 120
 
 
+def test_a_fixed_time_step_is_the_step_of_every_interval(packed3d):
+    # time_step= (--time-step) replaces the advisor's dt: the file records it and the rule.
+    advised = packed3d[0].metadata["time_step"]
+    p = granjam.pack(**PACK3D, time_step=0.7 * advised)
+    assert p.metadata["time_step"] == 0.7 * advised
+    assert p.metadata["time_step_rule"].startswith("fixed") and packed3d[0].metadata["time_step_rule"].startswith("advisor")
+    assert p.metadata["static_reached"] == 1
+
+
 BAD_PACK = [
     ({"dim": 4}, "dim", ["--dim", "4"]),
     ({"n": 1}, "n", ["--n", "1"]),
@@ -308,6 +317,8 @@ BAD_PACK = [
     ({"rattler_min_contacts": 0}, "rattler_min_contacts", ["--rattler-min-contacts", "0"]),
     ({"check_interval": 75}, "check_interval", ["--check-interval", "75"]),
     ({"max_steps": 0}, "max_steps", ["--max-steps", "0"]),
+    ({"time_step": -1e-9}, "time_step", ["--time-step", "-1e-9"]),
+    ({"time_step": 1e-6}, "time_step", ["--time-step", "1e-6"]),
     ({"threads": 0}, "threads", ["--threads", "0"]),
 ]
 

@@ -23,6 +23,11 @@ struct TimeStepAdvice {
 
 inline constexpr double kRayleighFraction = 0.2;
 inline constexpr double kStepsPerCollision = 50.0;
+/// The fewest steps per contact time t_k that a fixed step (granjam pack --time-step) may give
+/// before the run stops. t_k = pi / omega is half the period of the contact spring; velocity
+/// Verlet is stable for omega dt < 2, i.e. dt < (2 / pi) t_k, and at dt = t_k / 10
+/// (omega dt = 0.31) its energy error stays near (omega dt)^2 / 4 = 2.5 %.
+inline constexpr double kMinStepsPerOscillation = 10.0;
 
 /// For equal grains of `radius` (the smallest radius of a polydisperse set), the largest relative
 /// approach speed expected and the largest overlap present.

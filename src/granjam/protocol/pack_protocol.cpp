@@ -55,6 +55,10 @@ void PackProtocolSettings::validate() const {
   if (check_interval < control_interval || check_interval % control_interval != 0)
     throw InputError("--check-interval", fmt::format("must be a multiple of the control interval ({})", control_interval));
   if (max_steps < 1) throw InputError("--max-steps", "must be at least 1");
+  if (time_step) {
+    require_positive("--time-step", *time_step);
+    require_finite("--time-step", *time_step);
+  }
   if (relaxation == RelaxationMethod::fire && engine.friction != 0.0)
     throw InputError("--relaxation", fmt::format("fire needs --mu 0: frictional forces have no energy to minimise (got mu = {})",
                                                  engine.friction));
@@ -73,6 +77,7 @@ std::string PackProtocolSettings::fingerprint(bool with_relaxation) const {
       criteria.kinetic_tolerance, criteria.pressure_tolerance, criteria.force_bearing_threshold,
       criteria.rattler_min_contacts, control_interval, check_interval, max_steps);
   for (double p : pressures) f += fmt::format(" {:.17g}", p);
+  if (time_step) f += fmt::format(" dt {:.17g}", *time_step);  // absent: the fingerprint of older checkpoints
   if (with_relaxation) f += relaxation == RelaxationMethod::fire ? " relaxation fire" : " relaxation damped";
   return f;
 }
@@ -129,7 +134,18 @@ void PackProtocol<D>::update_time_step() {
   double edot = 0.0;
   for (int k = 0; k < D; ++k) edot = std::fmax(edot, std::fabs(engine_.box().strain_rate()[k]));
   const double approach = 2.0 * std::sqrt(speed2) + edot * 2.0 * r_max_;
-  advised_time_step_ = advise_time_step(settings_.engine.material, r_min_, approach, max_overlap(engine_)).time_step;
+  const TimeStepAdvice advice = advise_time_step(settings_.engine.material, r_min_, approach, max_overlap(engine_));
+  advised_time_step_ = advice.time_step;
+  if (settings_.time_step) {
+    const double dt = *settings_.time_step;
+    if (advice.oscillation_time < kMinStepsPerOscillation * dt)
+      throw BlowUpError(fmt::format(
+          "step {}: --time-step {:.4g} s resolves the stiffest contact's oscillation (t_k = {:.4g} s at the largest "
+          "overlap) in {:.1f} steps, fewer than {:.0f}; give a smaller --time-step, or leave it out for the advisor's "
+          "dt ({:.4g} s now)",
+          steps_, dt, advice.oscillation_time, advice.oscillation_time / dt, kMinStepsPerOscillation, advice.time_step));
+    advised_time_step_ = dt;
+  }
   engine_.set_time_step(advised_time_step_);
 }
 

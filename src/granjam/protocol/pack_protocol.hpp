@@ -37,6 +37,10 @@ struct PackProtocolSettings {
   std::uint64_t control_interval = 50;  ///< steps between controller and time-step updates
   std::uint64_t check_interval = 1000;  ///< steps between checks of the static criteria
   std::uint64_t max_steps = 200000000;  ///< cap on all steps after the gas
+  /// A fixed time step [s] (--time-step) instead of the advisor's, e.g. to match another code's;
+  /// the run stops (BlowUpError) if it resolves a contact oscillation in fewer than
+  /// kMinStepsPerOscillation steps (dynamics/time_step_advisor.hpp).
+  std::optional<double> time_step;
 
   /// Throws InputError naming the option (pressures, tolerances, intervals).
   void validate() const;

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "granjam/analysis/contact_network.hpp"
+#include "granjam/dynamics/time_step_advisor.hpp"
 #include "granjam/material/validate.hpp"
 #include "granjam/protocol/frictionless_gas.hpp"
 #include "granjam/util/errors.hpp"
@@ -67,7 +68,16 @@ PackProtocolSettings validated_pack_settings(const PackOptions& o) {
   s.control_interval = o.control_interval;
   s.check_interval = o.check_interval;
   s.max_steps = o.max_steps;
+  s.time_step = o.time_step;
   s.validate();
+  if (o.time_step) {
+    // The Rayleigh time of the smallest grain bounds any DEM step; the advisor takes a fifth of it.
+    const double t_r = rayleigh_time(m, o.sizes.radius * (1.0 - o.sizes.polydispersity));
+    if (!(*o.time_step <= t_r))
+      throw InputError("--time-step", fmt::format("{:.4g} s exceeds the Rayleigh time of the smallest grain ({:.4g} s); "
+                                                  "the advisor uses {:.4g} s or less",
+                                                  *o.time_step, t_r, kRayleighFraction * t_r));
+  }
 
   // The box must stay wider than two neighbour cutoffs (2.2 R_max each) up to the densest state.
   const double r_max = o.sizes.radius * std::max(o.sizes.size_ratio, 1.0 + o.sizes.polydispersity);
@@ -109,7 +119,8 @@ io::PackingMetadata pack_metadata(const PackOptions& o, const PackProtocolSettin
                 {"source", "granjam pack"},
                 {"protocol", o.jamming ? "jamming" : "pressure"},
                 {"pressure_controller", "contact Love-Weber pressure (kinetic part excluded)"},
-                {"relaxation", s.relaxation == RelaxationMethod::fire ? "fire" : "damped"}};
+                {"relaxation", s.relaxation == RelaxationMethod::fire ? "fire" : "damped"},
+                {"time_step_rule", s.time_step ? "fixed (--time-step)" : "advisor (min(0.2 t_R, t_c / 50, t_k / 50))"}};
   return md;
 }
 

@@ -47,6 +47,7 @@ struct PackOptions {
   std::uint64_t control_interval = 50;
   std::uint64_t check_interval = 1000;
   std::uint64_t max_steps = 200000000;
+  std::optional<double> time_step;  ///< fixed dt [s] instead of the advisor's (--time-step)
 
   double initial_fraction() const;
   /// "Pa" in 3D, "N/m" in 2D.
