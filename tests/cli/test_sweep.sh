@@ -12,15 +12,31 @@ source "$(dirname "$0")/cli_lib.sh"
 # Every run here is bounded: a campaign that hangs, or a unit that never settles, fails this test
 # with the phase it was in, well inside CTest's limit, instead of running into that limit with
 # nothing said. The units settle in about 3e4 steps (1-2 s each); max_steps caps them at 2e6.
-limit=150
-phase() { echo "test_sweep: $(date +%T) $*"; }
-# gj ARGS...: granjam ARGS under the time limit; a run past it is reported as a failure.
-gj() {
-  timeout -k 10 "$limit" "$granjam" "$@"
-  local rc=$?
-  [ "$rc" -eq 124 ] || [ "$rc" -eq 137 ] && fail "'granjam $*' ran past ${limit} s (exit $rc)"
-  return "$rc"
+limit=${TEST_SWEEP_LIMIT:-150}  # seconds per run
+phase_name=""
+phase() { phase_name=$*; echo "test_sweep: $(date +%T) $*"; }
+# bounded CMD...: CMD under the time limit. Past it, the processes of this test still running
+# are listed (what hung, for the log), every one of them is killed, and CMD counts as a failure
+# with exit 124.
+bounded() {
+  "$@" &
+  local pid=$! tenths=0
+  while kill -0 "$pid" 2>/dev/null; do
+    if [ "$tenths" -ge $((limit * 10)) ]; then
+      fail "'$*' ran past ${limit} s in phase '$phase_name'; still running:"
+      : >"$work/hung"  # counted at the end, also when this ran in a background subshell
+      ps -eo pid,ppid,stat,etime,args | grep -F -e "$work" -e mpirun | grep -v -e grep -e "ps -eo"
+      pkill -KILL -f -- "$work/" 2>/dev/null
+      kill -KILL "$pid" 2>/dev/null
+      wait "$pid" 2>/dev/null
+      return 124
+    fi
+    sleep 0.1
+    tenths=$((tenths + 1))
+  done
+  wait "$pid"
 }
+gj() { bounded "$granjam" "$@"; }  # granjam ARGS, bounded
 
 # campaign NAME OUTPUT [EXTRA TOML LINES for [pack]]: a 4-unit campaign file.
 campaign() {
@@ -136,13 +152,13 @@ if command -v mpirun >/dev/null && "$granjam" sweep --help | grep -q . && [ -n "
   [ "$(id -u)" -eq 0 ] && root=(--allow-run-as-root)
   for np in 2 3; do  # one worker, then two sharing the units
     phase "mpirun -np $np"
-    mpi=(timeout -k 10 "$limit" mpirun -np "$np" --oversubscribe "${root[@]}")
+    mpi=(bounded mpirun -np "$np" --oversubscribe "${root[@]}")
     campaign "mpi$np" "mpi$np"
     if "${mpi[@]}" "$granjam" sweep "$work/mpi$np.toml" --quiet >/dev/null 2>"$err"; then
       same_as_ref "$work/mpi$np" "mpirun -np $np"
       done_once "$work/mpi$np" "mpirun -np $np"
     else
-      fail "mpirun -np $np sweep (exit $?; 124 or 137: ran past ${limit} s): $(tail -3 "$err")"
+      fail "mpirun -np $np sweep (exit $?; 124: ran past ${limit} s): $(tail -3 "$err")"
     fi
   done
   phase "one MPI rank killed"
@@ -157,7 +173,7 @@ if command -v mpirun >/dev/null && "$granjam" sweep --help | grep -q . && [ -n "
     wait "$pid" 2>/dev/null
   done
   "${mpi[@]}" "$granjam" sweep "$work/mpikill.toml" --quiet >/dev/null 2>&1 ||
-    fail "mpirun rerun after a killed rank exited $? (124 or 137: ran past ${limit} s)"
+    fail "mpirun rerun after a killed rank exited $? (124: ran past ${limit} s)"
   same_as_ref "$work/mpikill" "one rank killed and rerun"
   done_once "$work/mpikill" "one rank killed and rerun"
 else
@@ -240,5 +256,6 @@ else
   fail "a failed unit resumed by --retry-failed: its wall_seconds does not count the first leg"
 fi
 
+[ -e "$work/hung" ] && [ "$failed" -eq 0 ] && failed=1
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
