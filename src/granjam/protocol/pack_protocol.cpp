@@ -135,18 +135,15 @@ void PackProtocol<D>::update_time_step() {
   for (int k = 0; k < D; ++k) edot = std::fmax(edot, std::fabs(engine_.box().strain_rate()[k]));
   const double approach = 2.0 * std::sqrt(speed2) + edot * 2.0 * r_max_;
   const TimeStepAdvice advice = advise_time_step(settings_.engine.material, r_min_, approach, max_overlap(engine_));
-  advised_time_step_ = advice.time_step;
-  if (settings_.time_step) {
-    const double dt = *settings_.time_step;
-    if (advice.oscillation_time < kMinStepsPerOscillation * dt)
-      throw BlowUpError(fmt::format(
-          "step {}: --time-step {:.4g} s resolves the stiffest contact's oscillation (t_k = {:.4g} s at the largest "
-          "overlap) in {:.1f} steps, fewer than {:.0f}; give a smaller --time-step, or leave it out for the advisor's "
-          "dt ({:.4g} s now)",
-          steps_, dt, advice.oscillation_time, advice.oscillation_time / dt, kMinStepsPerOscillation, advice.time_step));
-    advised_time_step_ = dt;
-  }
-  engine_.set_time_step(advised_time_step_);
+  interval_time_step_ = settings_.time_step.value_or(advice.time_step);
+  if (settings_.time_step && advice.oscillation_time < kMinStepsPerOscillation * interval_time_step_)
+    throw BlowUpError(fmt::format(
+        "step {}: --time-step {:.4g} s resolves the stiffest contact's oscillation (t_k = {:.4g} s at the largest "
+        "overlap) in {:.1f} steps, fewer than {:.0f}; give a smaller --time-step, or leave it out for the advisor's "
+        "dt ({:.4g} s now)",
+        steps_, interval_time_step_, advice.oscillation_time, advice.oscillation_time / interval_time_step_,
+        kMinStepsPerOscillation, advice.time_step));
+  engine_.set_time_step(interval_time_step_);
 }
 
 template <int D>
@@ -164,7 +161,7 @@ void PackProtocol<D>::run_interval() {
     return;
   }
   for (std::uint64_t k = 0; k < settings_.control_interval; ++k) {
-    engine_.set_time_step(fire_.step_factor * advised_time_step_);
+    engine_.set_time_step(fire_.step_factor * interval_time_step_);
     engine_.step();
     fire_.mix(engine_.particles());
   }

@@ -127,7 +127,7 @@ class PackProtocol {
   double wall_seconds_before_ = 0.0;
   double r_min_ = 0.0, r_max_ = 0.0, mean_diameter_ = 0.0;
   double rung_damping_ = 0.0;        ///< gamma_b of this rung
-  double advised_time_step_ = 0.0;   ///< the advisor's dt of this control interval
+  double interval_time_step_ = 0.0;  ///< dt of this control interval (the advisor's or --time-step), before FIRE's factor
   bool fire_active_ = false;
   FireRelaxation fire_;
   std::vector<RungResult> results_;
