@@ -376,6 +376,28 @@ TEST(pack_progress_meter, a_resumed_run_rates_only_its_own_steps) {
   EXPECT_GE(meter.elapsed(), 500.0 + this_process);
 }
 
+// While a rung relaxes, the progress line's ETA comes from the decay of KE/U to the kinetic
+// tolerance (protocol/relaxation_eta.hpp); before, a relaxing run said only "relaxing".
+TEST(pack_progress_meter, a_relaxing_rung_gets_an_eta_from_the_kinetic_decay) {
+  const PackProtocolSettings s = settings<3>(0.3, 1e-5);
+  PackProtocol<3> p(s, small_gas<3>(200, 4));
+  while (!p.finished() && p.progress().stage != PackStage::relaxation) p.advance();
+  ASSERT_EQ(p.progress().stage, PackStage::relaxation);
+  PackProgressMeter meter(0.0);
+  int lines = 0, with_eta = 0;
+  while (!p.finished() && p.progress().stage == PackStage::relaxation && lines < 400) {
+    p.advance();
+    const std::optional<PackProgressLine> line = meter.poll(p, 1);
+    ASSERT_TRUE(line.has_value());
+    ++lines;
+    if (line->at.stage != PackStage::relaxation || !line->eta_seconds) continue;
+    ++with_eta;
+    EXPECT_TRUE(std::isfinite(*line->eta_seconds) && *line->eta_seconds > 0.0) << *line->eta_seconds;
+    EXPECT_GT(line->at.kinetic_ratio, s.criteria.kinetic_tolerance);
+  }
+  EXPECT_GT(with_eta, 0) << lines << " relaxation lines";
+}
+
 TEST(pack_protocol_resume, other_settings_or_damaged_bytes_are_rejected) {
   const PackProtocolSettings s = settings<3>(0.3, 1e-5);
   PackProtocol<3> p(s, small_gas<3>(200, 2));

@@ -94,6 +94,7 @@ class PackProtocol {
   /// checkpoint of format 1 or 2): the earlier legs' time, up to their last checkpoint.
   double wall_seconds_before_resume() const { return wall_seconds_before_; }
 
+  const PackProtocolSettings& settings() const { return settings_; }
   const Engine<D>& engine() const { return engine_; }
   const std::vector<RungResult>& results() const { return results_; }
   const RungResult& last_result() const { return results_.back(); }

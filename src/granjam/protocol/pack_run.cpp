@@ -192,6 +192,14 @@ std::optional<PackProgressLine> PackProgressMeter::poll(const PackProtocol<D>& p
     const double rate = (std::log(g.pressure) - std::log(last_pressure_)) / static_cast<double>(g.steps - last_steps_);
     if (rate > 0.0) line.eta_seconds = (std::log(g.target_pressure) - std::log(g.pressure)) / rate / line.steps_per_second;
   }
+  if (g.stage != eta_stage_ || g.rung != eta_rung_) relaxation_eta_.reset();
+  eta_stage_ = g.stage;
+  eta_rung_ = g.rung;
+  if (g.stage == PackStage::relaxation) {
+    const std::optional<double> steps_left =
+        relaxation_eta_.add(g.steps, g.kinetic_ratio, p.settings().criteria.kinetic_tolerance);
+    if (steps_left && line.steps_per_second > 0.0) line.eta_seconds = *steps_left / line.steps_per_second;
+  }
   last_steps_ = g.steps;
   last_pressure_ = g.pressure;
   line.elapsed = elapsed();

@@ -17,6 +17,7 @@
 #include "granjam/material/material.hpp"
 #include "granjam/protocol/jamming_extrapolation.hpp"
 #include "granjam/protocol/pack_protocol.hpp"
+#include "granjam/protocol/relaxation_eta.hpp"
 #include "granjam/setup/grain_sizes.hpp"
 
 namespace granjam {
@@ -83,7 +84,9 @@ struct PackProgressLine {
   std::size_t rungs = 0;
   double steps_per_second = 0.0;
   double elapsed = 0.0;                ///< wall seconds of the run: earlier legs plus this process's
-  std::optional<double> eta_seconds;   ///< compression: ln p extrapolated to the target
+  /// Seconds left in the stage: in compression ln p extrapolated to the target, in relaxation
+  /// ln(KE/U) to the kinetic tolerance (KineticDecayEta); nothing when neither extrapolates.
+  std::optional<double> eta_seconds;
 };
 
 /// Produces a progress line at most every `interval` seconds of wall time.
@@ -107,6 +110,9 @@ class PackProgressMeter {
   double earlier_seconds_ = 0.0;
   std::uint64_t last_steps_ = 0;
   double last_pressure_ = 0.0;
+  KineticDecayEta relaxation_eta_;
+  std::size_t eta_rung_ = 0;                   ///< the rung and stage relaxation_eta_'s samples belong to
+  PackStage eta_stage_ = PackStage::compression;
 };
 
 /// What a caller does between control intervals. Every hook may be empty; an exception from a
