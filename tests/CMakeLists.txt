@@ -42,7 +42,7 @@ granjam_test(test_network_statistics unit unit/test_network_statistics.cpp)
 granjam_test(test_pack_protocol physics physics/test_pack_protocol.cpp)
 granjam_test(test_jamming_extrapolation unit unit/test_jamming_extrapolation.cpp)
 granjam_test(test_jamming_stage_rule unit unit/test_jamming_stage_rule.cpp)
-granjam_test(test_relaxation_eta unit unit/test_relaxation_eta.cpp)
+granjam_test(test_log_trend_eta unit unit/test_log_trend_eta.cpp)
 granjam_test(test_fire_relaxation unit unit/test_fire_relaxation.cpp)
 # Contact forces of mu = 0 packings from geometry alone (scripts/isostatic_forces.py, /usr/bin/python3 with numpy and h5py; about 40 s).
 add_test(NAME isostatic_forces COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_isostatic_forces.sh $<TARGET_FILE:granjam>)

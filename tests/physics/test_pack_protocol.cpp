@@ -8,6 +8,7 @@
 #include "support/dimensions.hpp"
 #include "support/temp_dir.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -15,6 +16,7 @@
 #include <map>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "granjam/analysis/contact_network.hpp"
 #include "granjam/contact/hertz_mindlin.hpp"
@@ -377,7 +379,7 @@ TEST(pack_progress_meter, a_resumed_run_rates_only_its_own_steps) {
 }
 
 // While a rung relaxes, the progress line's ETA comes from the decay of KE/U to the kinetic
-// tolerance (protocol/relaxation_eta.hpp); before, a relaxing run said only "relaxing".
+// tolerance (protocol/log_trend_eta.hpp); before, a relaxing run said only "relaxing".
 TEST(pack_progress_meter, a_relaxing_rung_gets_an_eta_from_the_kinetic_decay) {
   const PackProtocolSettings s = settings<3>(0.3, 1e-5);
   PackProtocol<3> p(s, small_gas<3>(200, 4));
@@ -396,6 +398,62 @@ TEST(pack_progress_meter, a_relaxing_rung_gets_an_eta_from_the_kinetic_decay) {
     EXPECT_GT(line->at.kinetic_ratio, s.criteria.kinetic_tolerance);
   }
   EXPECT_GT(with_eta, 0) << lines << " relaxation lines";
+}
+
+// While the gas is compressed, the ETA is the windowed trend of ln p to the target. Once the
+// window holds a few lines every line has one, and each is within a factor 4 of the steps the
+// compression then takes, the median within a factor 2 (the controller slows as p nears the
+// target, so late estimates are low). The two-point rate of the last interval that it replaced
+// fails both on the same lines: this small gas's pressure falls between some lines (no
+// estimate, "unknown") and its estimate is off by up to a factor 10 on others.
+TEST(pack_progress_meter, a_compression_gets_an_eta_from_the_trend_of_ln_p) {
+  const PackProtocolSettings s = settings<3>(0.3, 1e-5);
+  PackProtocol<3> p(s, small_gas<3>(200, 4));
+  PackProgressMeter meter(0.0);
+  // A line every 8 control intervals (400 steps), so that the window spans most of this short
+  // compression, as 30 lines of 2 s span a minute of an N = 10,000 one.
+  struct Estimate {
+    std::uint64_t step;
+    double fitted, two_point;  // steps left: the meter's, and from the last interval's rate alone
+  };
+  std::vector<Estimate> estimates;
+  std::size_t loaded_lines = 0;  // consecutive compression lines with p > 0
+  std::uint64_t last_step = 0;
+  double last_pressure = 0.0;
+  for (int k = 1; !p.finished() && p.progress().stage == PackStage::compression; ++k) {
+    p.advance();
+    if (k % 8 != 0) continue;
+    const std::optional<PackProgressLine> line = meter.poll(p, 1);
+    ASSERT_TRUE(line.has_value());
+    const PackProgress& g = line->at;
+    if (g.stage != PackStage::compression) break;
+    loaded_lines = g.pressure > 0.0 ? loaded_lines + 1 : 0;
+    if (loaded_lines > LogTrendEta::kMinSamples + 1) {
+      ASSERT_TRUE(line->eta_seconds.has_value()) << "step " << g.steps;
+      EXPECT_TRUE(std::isfinite(*line->eta_seconds) && *line->eta_seconds > 0.0) << *line->eta_seconds;
+      const double rate = std::log(g.pressure / last_pressure) / static_cast<double>(g.steps - last_step);
+      estimates.push_back({g.steps, *line->eta_seconds * line->steps_per_second,
+                           rate > 0.0 ? std::log(g.target_pressure / g.pressure) / rate : 1e300});
+    }
+    last_step = g.steps;
+    last_pressure = g.pressure;
+  }
+  ASSERT_EQ(p.progress().stage, PackStage::relaxation);
+  ASSERT_GT(estimates.size(), 20u);
+  const std::uint64_t end = p.progress().steps;
+  std::vector<double> ratios;
+  double worst_two_point = 1.0;
+  for (const Estimate& e : estimates) {
+    const auto actual = static_cast<double>(end - e.step);
+    ratios.push_back(e.fitted / actual);
+    EXPECT_GT(e.fitted, actual / 4.0) << "at step " << e.step << " of " << end;
+    EXPECT_LT(e.fitted, actual * 4.0) << "at step " << e.step << " of " << end;
+    worst_two_point = std::max({worst_two_point, e.two_point / actual, actual / e.two_point});
+  }
+  std::sort(ratios.begin(), ratios.end());
+  EXPECT_GT(ratios[ratios.size() / 2], 0.5);
+  EXPECT_LT(ratios[ratios.size() / 2], 2.0);
+  EXPECT_GT(worst_two_point, 4.0);  // the old estimate misses the bounds on these very lines
 }
 
 TEST(pack_protocol_resume, other_settings_or_damaged_bytes_are_rejected) {

@@ -186,22 +186,19 @@ std::optional<PackProgressLine> PackProgressMeter::poll(const PackProtocol<D>& p
   line.rungs = rungs;
   const PackProgress& g = line.at;
   line.steps_per_second = interval > 0.0 ? static_cast<double>(g.steps - last_steps_) / interval : 0.0;
-  if (g.stage == PackStage::compression && g.pressure > 0.0 && last_pressure_ > 0.0 && g.steps > last_steps_ &&
-      line.steps_per_second > 0.0) {
-    // ln p grows about linearly in steps while the packing loads: extrapolate to the target.
-    const double rate = (std::log(g.pressure) - std::log(last_pressure_)) / static_cast<double>(g.steps - last_steps_);
-    if (rate > 0.0) line.eta_seconds = (std::log(g.target_pressure) - std::log(g.pressure)) / rate / line.steps_per_second;
-  }
-  if (g.stage != eta_stage_ || g.rung != eta_rung_) relaxation_eta_.reset();
+  // One windowed trend per stage of a rung (protocol/log_trend_eta.hpp): ln p rising to the
+  // target while the packing loads, ln(KE/U) falling to the kinetic tolerance while it relaxes.
+  if (g.stage != eta_stage_ || g.rung != eta_rung_) stage_eta_.reset();
   eta_stage_ = g.stage;
   eta_rung_ = g.rung;
-  if (g.stage == PackStage::relaxation) {
-    const std::optional<double> steps_left =
-        relaxation_eta_.add(g.steps, g.kinetic_ratio, p.settings().criteria.kinetic_tolerance);
-    if (steps_left && line.steps_per_second > 0.0) line.eta_seconds = *steps_left / line.steps_per_second;
+  std::optional<double> steps_left;
+  if (g.stage == PackStage::compression) {
+    steps_left = stage_eta_.add(g.steps, g.pressure, g.target_pressure);
+  } else if (g.stage == PackStage::relaxation) {
+    steps_left = stage_eta_.add(g.steps, g.kinetic_ratio, p.settings().criteria.kinetic_tolerance);
   }
+  if (steps_left && line.steps_per_second > 0.0) line.eta_seconds = *steps_left / line.steps_per_second;
   last_steps_ = g.steps;
-  last_pressure_ = g.pressure;
   line.elapsed = elapsed();
   return line;
 }

@@ -17,7 +17,7 @@
 #include "granjam/material/material.hpp"
 #include "granjam/protocol/jamming_extrapolation.hpp"
 #include "granjam/protocol/pack_protocol.hpp"
-#include "granjam/protocol/relaxation_eta.hpp"
+#include "granjam/protocol/log_trend_eta.hpp"
 #include "granjam/setup/grain_sizes.hpp"
 
 namespace granjam {
@@ -84,8 +84,9 @@ struct PackProgressLine {
   std::size_t rungs = 0;
   double steps_per_second = 0.0;
   double elapsed = 0.0;                ///< wall seconds of the run: earlier legs plus this process's
-  /// Seconds left in the stage: in compression ln p extrapolated to the target, in relaxation
-  /// ln(KE/U) to the kinetic tolerance (KineticDecayEta); nothing when neither extrapolates.
+  /// Seconds left in the stage (LogTrendEta over the stage's lines): in compression ln p
+  /// extrapolated to the target, in relaxation ln(KE/U) to the kinetic tolerance; nothing when
+  /// the trend does not extrapolate.
   std::optional<double> eta_seconds;
 };
 
@@ -109,9 +110,8 @@ class PackProgressMeter {
   Clock::time_point start_, last_;
   double earlier_seconds_ = 0.0;
   std::uint64_t last_steps_ = 0;
-  double last_pressure_ = 0.0;
-  KineticDecayEta relaxation_eta_;
-  std::size_t eta_rung_ = 0;                   ///< the rung and stage relaxation_eta_'s samples belong to
+  LogTrendEta stage_eta_;
+  std::size_t eta_rung_ = 0;                   ///< the rung and stage stage_eta_'s samples belong to
   PackStage eta_stage_ = PackStage::compression;
 };
 
