@@ -1,12 +1,15 @@
 #include "cli_common.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include <fmt/format.h>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #ifdef _OPENMP
@@ -62,15 +65,60 @@ void apply_threads(const std::optional<int>& threads) {
 #endif
 }
 
+namespace {
+
+/// Creates (and removes) a file in `dir`, as the atomic writer will: access(W_OK) alone says yes
+/// to root for directories such as /proc, where no file can be created, and a run then failed
+/// only after all its work. `subject` is the path the user gave.
+void require_file_creatable_in(const std::string& option, const std::filesystem::path& dir, const std::string& subject) {
+  const std::filesystem::path probe = dir / fmt::format(".granjam-write-probe-{}", static_cast<long>(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd < 0)
+    throw InputError(option, fmt::format("cannot write '{}': cannot create a file in directory '{}' ({})", subject,
+                                         dir.string(), std::strerror(errno)));
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+
+}  // namespace
+
 void require_writable_output(const std::string& option, const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
   std::error_code ec;
   if (path.empty() || !fs::is_directory(dir, ec))
     throw InputError(option, "cannot write '" + path + "': directory '" + dir.string() + "' does not exist");
-  if (::access(dir.c_str(), W_OK) != 0)
-    throw InputError(option, "cannot write '" + path + "': directory '" + dir.string() + "' is not writable");
   if (fs::is_directory(path, ec)) throw InputError(option, "cannot write '" + path + "': it is a directory");
+  require_file_creatable_in(option, dir, path);
+}
+
+void require_creatable_directory(const std::string& option, const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (path.empty()) throw InputError(option, "must name a directory (got '')");
+  if (fs::exists(path, ec)) {
+    if (!fs::is_directory(path, ec)) throw InputError(option, fmt::format("'{}' exists and is not a directory", path));
+    require_file_creatable_in(option, path, path);
+    return;
+  }
+  // The nearest existing ancestor must let us create the missing part (as mkdir -p will).
+  fs::path ancestor = fs::path(path).parent_path();
+  while (!ancestor.empty() && !fs::exists(ancestor, ec)) ancestor = ancestor.parent_path();
+  if (ancestor.empty()) ancestor = ".";
+  if (!fs::is_directory(ancestor, ec))
+    throw InputError(option, fmt::format("cannot create directory '{}': '{}' is not a directory", path, ancestor.string()));
+  require_file_creatable_in(option, ancestor, path);
+}
+
+const CLI::Validator& whole_number() {
+  static const CLI::Validator check(
+      [](const std::string& text) -> std::string {
+        const bool digits = !text.empty() && text.size() <= 20 &&
+                            text.find_first_not_of("0123456789") == std::string::npos;
+        return digits ? std::string() : fmt::format("must be a whole number >= 0 (got '{}')", text);
+      },
+      "INT>=0");
+  return check;
 }
 
 nlohmann::json number_json(double v) {

@@ -35,9 +35,16 @@ void add_threads_option(CLI::App& app, std::optional<int>& threads);
 /// Throws InputError("--threads") for a count below 1.
 void apply_threads(const std::optional<int>& threads);
 
-/// Checks before any work starts that `path` can be created: its directory exists and is
-/// writable. Throws InputError(option).
+/// Checks before any work starts that `path` can be created: its directory exists and a file
+/// can be created in it (a probe file is made and removed). Throws InputError(option).
 void require_writable_output(const std::string& option, const std::string& path);
+/// Checks before any work starts that directory `path` exists and takes files, or that its
+/// nearest existing ancestor does (so that create_directories will succeed). Throws InputError(option).
+void require_creatable_directory(const std::string& option, const std::string& path);
+
+/// A check for options read into unsigned integers (seeds, step counts): the text must be a
+/// whole number >= 0. CLI11 alone reads "-1" into an unsigned as 2^64 - 1.
+const CLI::Validator& whole_number();
 
 /// Calls f(std::integral_constant<int, 2>{}) or f(std::integral_constant<int, 3>{}) for dim 2 or
 /// 3; throws InputError("--dim") otherwise.

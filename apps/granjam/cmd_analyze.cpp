@@ -97,12 +97,8 @@ void validate(const AnalyzeOptions& o) {
   // The output directory: an existing directory, or a new one in an existing writable directory
   // (like mkdir, not mkdir -p: a mistyped path is an error, not a new tree).
   std::error_code ec;
-  if (fs::exists(o.out, ec)) {
-    if (!fs::is_directory(o.out, ec)) throw InputError("--out", fmt::format("'{}' exists and is not a directory", o.out));
-    require_writable_output("--out", (fs::path(o.out) / "summary.json").string());
-  } else {
-    require_writable_output("--out", o.out);
-  }
+  if (!fs::exists(o.out, ec)) require_writable_output("--out", o.out);  // its parent must exist (mkdir, not mkdir -p)
+  require_creatable_directory("--out", o.out);
   for (const std::string& path : o.inputs)
     if (!fs::is_regular_file(path, ec)) throw InputError(path, fmt::format("packing file '{}' does not exist", path));
 }
@@ -512,7 +508,7 @@ void register_analyze(CLI::App& app) {
       ->type_name("K");
   cmd->add_option("--bootstrap", o->bootstrap, "bootstrap resamples for groups of one packing (0: no errors)")
       ->capture_default_str();
-  cmd->add_option("--seed", o->seed, "seed of the bootstrap")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of the bootstrap")->check(whole_number())->capture_default_str();
   cmd->add_option("--angle-bins", o->angle_bins, "theta bins of P(f, theta)/g(theta) on [0, pi/2]")->capture_default_str();
   cmd->add_option("--ratio-bins", o->ratio_bins_per_decade, "bins per decade of P_mu(u)")->capture_default_str();
   cmd->callback([o] {

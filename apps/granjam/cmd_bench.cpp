@@ -1,7 +1,9 @@
 // granjam bench: particle-steps per second on the standard dense packings (docs/benchmarks.md).
 // The packing is built once (frictionless compression of a random gas, dense_packing.hpp) and
 // cached as a LAMMPS data file, so that LAMMPS can run exactly the same configuration.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -18,6 +20,7 @@
 #include "granjam/dynamics/engine.hpp"
 #include "granjam/dynamics/observables.hpp"
 #include "granjam/io/lammps_data.hpp"
+#include "granjam/material/validate.hpp"
 #include "granjam/setup/dense_packing.hpp"
 #include "granjam/setup/periodic_tiling.hpp"
 #include "granjam/util/errors.hpp"
@@ -64,12 +67,28 @@ std::vector<double> standard_radii(std::size_t n) {
   return radii;
 }
 
+/// The engine of every run: the standard material and damping, with --mu, --time-step, --skin.
+EngineSettings bench_engine_settings(const BenchOptions& o) {
+  EngineSettings s;
+  s.material = kBenchMaterial;
+  s.friction = o.mu;
+  s.damping_coefficient = kBenchDampingAlpha;
+  s.tangential_damping_factor = 1.0;
+  s.time_step = o.time_step;
+  s.skin = o.skin;
+  return s;
+}
+
 /// The standard packing: from --packing, from the cache, or built (and cached) now.
 template <int D>
 io::LammpsData<D> standard_packing(const BenchOptions& o, std::string& source) {
   if (o.packing) {
     source = *o.packing;
-    return io::read_lammps_data<D>(*o.packing);
+    try {
+      return io::read_lammps_data<D>(*o.packing);
+    } catch (const InputError& e) {  // the reader names the file; the user gave it as --packing
+      throw InputError("--packing", fmt::format("'{}' is not a {}D LAMMPS data file: {}", *o.packing, D, e.what()));
+    }
   }
   const auto dir = cache_directory(o);
   const auto file = dir / fmt::format("standard-{}d-n{}-v1.data", D, o.n);
@@ -102,13 +121,7 @@ std::vector<nlohmann::json> run_dim(const BenchOptions& o) {
 #ifdef _OPENMP
     omp_set_num_threads(threads);
 #endif
-    EngineSettings s;
-    s.material = kBenchMaterial;
-    s.friction = o.mu;
-    s.damping_coefficient = kBenchDampingAlpha;
-    s.tangential_damping_factor = 1.0;
-    s.time_step = o.time_step;
-    s.skin = o.skin;
+    const EngineSettings s = bench_engine_settings(o);
     // Tangential history starts at zero; --tile K runs K^D copies side by side (periodic_tiling.hpp).
     TiledPacking<D> tiled = tile_periodic(packing.box, packing.particles, o.tile);
     Engine<D> engine(s, tiled.box, std::move(tiled.particles));
@@ -187,6 +200,16 @@ void register_bench(CLI::App& app) {
     for (int d : o->dims)
       if (d != 2 && d != 3) throw InputError("--dim", fmt::format("must be 2 or 3 (got {})", d));
     if (o->packing && o->dims.size() != 1) throw InputError("--packing", "needs exactly one --dim");
+    // Everything the engine checks, before the standard packing is built (minutes at N = 10^4).
+    validate(bench_engine_settings(*o));
+    std::error_code ec;
+    if (o->packing && !std::filesystem::is_regular_file(*o->packing, ec))
+      throw InputError("--packing", fmt::format("'{}' is not a file (a LAMMPS data file)", *o->packing));
+    if (!o->packing) {
+      const int widest = *std::max_element(o->dims.begin(), o->dims.end());
+      require_grain_count("--n", static_cast<double>(o->n) * std::pow(static_cast<double>(o->tile), widest));
+      require_creatable_directory("--cache", cache_directory(*o).string());
+    }
     nlohmann::json runs = nlohmann::json::array();
     for (int d : o->dims)
       for (auto& r : (d == 3 ? run_dim<3>(*o) : run_dim<2>(*o))) runs.push_back(r);

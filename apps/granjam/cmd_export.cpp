@@ -62,14 +62,17 @@ void register_export(CLI::App& app) {
   cmd->add_option("input", o->input, "packing: a granjam packing file (HDF5) or a LAMMPS data file")->required();
   cmd->add_option("--format", o->format, "lammps-data, lammps-dump, xyz or vtk")->capture_default_str();
   cmd->add_option("-o,--output", o->output, "output file (written atomically)")->required();
-  cmd->add_option("--dim", o->dim, "dimension of a LAMMPS data file, 2 or 3 (packing files carry theirs)")
-      ->capture_default_str();
-  cmd->callback([o] {
+  auto* dim_option = cmd->add_option("--dim", o->dim, "dimension of a LAMMPS data file, 2 or 3 (packing files carry theirs)")
+                         ->capture_default_str();
+  cmd->callback([o, dim_option] {
     if (o->format != "lammps-data" && o->format != "lammps-dump" && o->format != "xyz" && o->format != "vtk")
       throw InputError("--format", fmt::format("must be lammps-data, lammps-dump, xyz or vtk (got '{}')", o->format));
     require_writable_output("--output", o->output);
     const bool hdf5 = is_hdf5(o->input);
     const int dim = hdf5 ? io::packing_dimension(o->input) : o->dim;
+    if (hdf5 && dim_option->count() > 0 && o->dim != dim)
+      throw InputError("--dim", fmt::format("'{}' is a {}D packing file (got --dim {}); a packing file carries its "
+                                            "dimension, so --dim can be left out", o->input, dim, o->dim));
     with_dimension(dim, [&](auto d) { run<d()>(*o, hdf5); });
   });
 }

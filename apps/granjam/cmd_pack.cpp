@@ -52,6 +52,19 @@ PackProtocolSettings validated_settings(PackCommandOptions& o) {
   require_positive("--checkpoint-every", o.checkpoint_every);
   require_writable_output("--output", o.output);
   require_writable_output("--checkpoint", o.checkpoint_path());
+  // The checkpoint is removed once the packing is written: one path for both would lose the packing.
+  std::error_code ec;
+  const auto same_path = [&](const std::string& a, const std::string& b) {
+    return std::filesystem::weakly_canonical(a, ec) == std::filesystem::weakly_canonical(b, ec);
+  };
+  if (same_path(o.output, o.checkpoint_path()))
+    throw InputError("--checkpoint", fmt::format("'{}' is also the --output file: give another path", o.checkpoint_path()));
+  if (o.keep_ladder) {
+    if (!o.pack.jamming) throw InputError("--keep-ladder", "keeps the rungs of a --jamming ladder: give --jamming too");
+    for (std::size_t k = 0; k < s.pressures.size(); ++k)
+      if (same_path(o.rung_path(k), o.checkpoint_path()))
+        throw InputError("--checkpoint", fmt::format("'{}' is also a --keep-ladder rung file", o.checkpoint_path()));
+  }
   if (o.resume && !std::filesystem::exists(o.checkpoint_path()))
     throw InputError("--resume", fmt::format("no checkpoint at '{}'", o.checkpoint_path()));
   return s;
@@ -212,12 +225,14 @@ void register_pack(CLI::App& app) {
   cmd->add_option("--size-ratio", o->pack.sizes.size_ratio, "bidisperse 50:50 packing: radius ratio of large to small grains");
   cmd->add_option("--polydispersity", o->pack.sizes.polydispersity, "radii uniform in [R(1-w), R(1+w)]");
   add_friction_option(*cmd, o->pack.mu, "friction coefficient during compression (default 0.3)");
-  cmd->add_option("--restitution", o->pack.restitution, "coefficient of restitution e, in (0, 1]")->capture_default_str();
+  auto* restitution =
+      cmd->add_option("--restitution", o->pack.restitution, "coefficient of restitution e, in (0, 1]")->capture_default_str();
   cmd->add_option("--damping-coefficient", o->pack.damping_coefficient,
-                  "Tsuji damping coefficient alpha instead of --restitution (to match another code)");
+                  "Tsuji damping coefficient alpha instead of --restitution (to match another code)")
+      ->excludes(restitution);
   cmd->add_option("--skin", o->pack.skin, "Verlet skin [m] (default 0.2 R_max)");
   cmd->add_option("--phi-init", o->pack.phi_init, "volume fraction of the frictionless gas (default 0.55 in 3D, 0.75 in 2D)");
-  cmd->add_option("--seed", o->pack.seed, "random seed")->capture_default_str();
+  cmd->add_option("--seed", o->pack.seed, "random seed")->check(whole_number())->capture_default_str();
   cmd->add_option("--pressure", o->pack.pressure, "target pressure [Pa; N/m in 2D]");
   cmd->add_flag("--jamming", o->pack.jamming, "climb a ladder of pressures and extrapolate the jamming point");
   cmd->add_option("--ladder", o->pack.ladder, "pressures of the --jamming ladder, increasing (default (3e-7, 1e-6, 3e-6, 1e-5) E*)")
@@ -247,10 +262,10 @@ void register_pack(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--rattler-min-contacts", o->pack.rattler_min_contacts,
                   "rattler rule m (default d+1 frictionless, 2 frictional)");
-  cmd->add_option("--control-interval", o->pack.control_interval, "steps between controller updates")->capture_default_str();
+  cmd->add_option("--control-interval", o->pack.control_interval, "steps between controller updates")->check(whole_number())->capture_default_str();
   cmd->add_option("--check-interval", o->pack.check_interval, "steps between checks of the static criteria")
-      ->capture_default_str();
-  cmd->add_option("--max-steps", o->pack.max_steps, "cap on the steps after the gas")->capture_default_str();
+      ->check(whole_number())->capture_default_str();
+  cmd->add_option("--max-steps", o->pack.max_steps, "cap on the steps after the gas")->check(whole_number())->capture_default_str();
   cmd->add_option("--time-step", o->pack.time_step,
                   "fixed time step [s] instead of the advisor's (e.g. another code's); stops if a contact oscillation "
                   "gets fewer than 10 steps");

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,7 @@ namespace fs = std::filesystem;
 struct ReproduceOptions {
   std::string scale = "quick";
   std::string out;
-  int jobs = 0;  // 0: one per core
+  std::optional<int> jobs;  // none: one per core
   int threads = 1;
   std::string scripts = GRANJAM_SCRIPTS_DIR;
   std::string python = "/usr/bin/python3";
@@ -37,17 +38,17 @@ struct ReproduceOptions {
 void run(const ReproduceOptions& o) {
   if (o.scale != "quick" && o.scale != "paper" && o.scale != "smoke")
     throw InputError("--scale", fmt::format("must be quick, paper or smoke (got '{}')", o.scale));
-  if (o.jobs < 0) throw InputError("--jobs", fmt::format("must be at least 1 (got {})", o.jobs));
+  if (o.jobs && *o.jobs < 1) throw InputError("--jobs", fmt::format("must be at least 1 (got {})", *o.jobs));
   if (o.threads < 1) throw InputError("--threads", fmt::format("must be at least 1 (got {})", o.threads));
   std::error_code ec;
   if (fs::exists(o.out, ec) && !fs::is_directory(o.out, ec))
     throw InputError("--out", fmt::format("'{}' exists and is not a directory", o.out));
-  if (!fs::exists(o.out, ec)) require_writable_output("--out", o.out);
+  require_creatable_directory("--out", o.out);
   const fs::path main_py = fs::path(o.scripts) / "reproduce" / "main.py";
   if (!fs::is_regular_file(main_py, ec))
     throw InputError("--scripts", fmt::format("no reproduce/main.py under '{}' (give granjam's scripts directory)",
                                               o.scripts));
-  if (access(o.python.c_str(), X_OK) != 0)
+  if (fs::is_directory(o.python, ec) || access(o.python.c_str(), X_OK) != 0)
     throw InputError("--python", fmt::format("'{}' is not executable (Debian's python3 with python3-numpy and "
                                              "python3-matplotlib)", o.python));
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
@@ -55,7 +56,7 @@ void run(const ReproduceOptions& o) {
 
   std::vector<std::string> args = {o.python, main_py.string(), "--scale", o.scale, "--out", o.out,
                                    "--granjam", self.string(), "--threads", std::to_string(o.threads)};
-  if (o.jobs > 0) args.insert(args.end(), {"--jobs", std::to_string(o.jobs)});
+  if (o.jobs) args.insert(args.end(), {"--jobs", std::to_string(*o.jobs)});
   if (o.no_figures) args.push_back("--no-figures");
   if (o.dry_run) args.push_back("--dry-run");
   if (o.quiet) args.push_back("--quiet");

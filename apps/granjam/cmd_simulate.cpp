@@ -15,6 +15,7 @@
 #include "granjam/dynamics/time_step_advisor.hpp"
 #include "granjam/io/packing_file.hpp"
 #include "granjam/material/validate.hpp"
+#include "granjam/protocol/pack_run.hpp"
 #include "granjam/setup/random_gas.hpp"
 #include "granjam/util/errors.hpp"
 
@@ -44,12 +45,25 @@ struct SimulateOptions {
 template <int D>
 void run(const SimulateOptions& o) {
   const Material material = o.material.material();
-  require_positive("--radius", o.radius);
+  require_radius("--radius", o.radius);
   require_non_negative("--speed", o.speed);
-  if (!(o.phi_final > 0.0 && o.phi_final < 1.0))
-    throw InputError("--phi-final", fmt::format("must lie in (0, 1) (got {})", o.phi_final));
+  // Below the densest packing of equal grains (FCC 0.7405 in 3D, hexagonal 0.9069 in 2D), as for
+  // pack's --phi-init: beyond it the grains overlap by a runaway amount and the run blows up.
+  const double densest = max_phi_init(D);
+  if (!(o.phi_init > 0.0 && o.phi_init < densest))
+    throw InputError("--phi-init", fmt::format("must lie in (0, {}) in {}D (got {})", densest, D, o.phi_init));
+  if (!(o.phi_final > 0.0 && o.phi_final < densest))
+    throw InputError("--phi-final", fmt::format("must lie in (0, {}) in {}D (got {})", densest, D, o.phi_final));
   if (o.steps < 1) throw InputError("--steps", "must be at least 1");
   if (o.n < 2) throw InputError("--n", fmt::format("must be at least 2 (got {})", o.n));
+  require_grain_count("--n", static_cast<double>(o.n));
+  if (o.time_step) {
+    // The Rayleigh time bounds any DEM step (the advisor takes a fifth of it), as in granjam pack.
+    const double t_r = rayleigh_time(material, o.radius);
+    if (!(*o.time_step <= t_r))
+      throw InputError("--time-step", fmt::format("{:.4g} s exceeds the Rayleigh time of the grains ({:.4g} s)",
+                                                  *o.time_step, t_r));
+  }
   const auto n = static_cast<std::size_t>(o.n);
   GasState<D> gas = random_gas<D>(n, o.radius, material.density, o.phi_init, o.seed);
   std::mt19937_64 rng(o.seed ^ 0x9E3779B97F4A7C15ull);
@@ -175,8 +189,8 @@ void register_simulate(CLI::App& app) {
   cmd->add_option("--phi-final", o->phi_final, "volume fraction at the end of the compression")->capture_default_str();
   cmd->add_option("--speed", o->speed, "initial velocity components uniform in [-speed, speed] [m/s]")
       ->capture_default_str();
-  cmd->add_option("--steps", o->steps, "number of time steps")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
+  cmd->add_option("--steps", o->steps, "number of time steps")->check(whole_number())->capture_default_str();
+  cmd->add_option("--seed", o->seed, "random seed")->check(whole_number())->capture_default_str();
   cmd->add_option("--time-step", o->time_step, "time step [s] (default: the advisor's)");
   cmd->add_option("--background-damping", o->background_damping, "background damping rate [1/s]")
       ->capture_default_str();

@@ -445,6 +445,7 @@ void run(const SweepOptions& o) {
   try {
     c = campaign::read_campaign(o.file, pack_key);
     check_units(c);
+    require_creatable_directory(o.file + ": output", c.output);
   } catch (const InputError&) {
     if (rank != 0) {
 #ifdef GRANJAM_HAVE_MPI

@@ -39,9 +39,9 @@ expect_error 2 "--rebuild-every" bench --rebuild-every -1
 expect_error 2 "/nonexistent/file.data" bench --dim 3 --packing /nonexistent/file.data
 expect_error 2 "--output" simulate --n 200 --steps 10 --quiet -o /nonexistent/dir/pack.h5
 expect_error 2 "--output" export /nonexistent.data -o /nonexistent/dir/x.xyz
-# A blow-up names the step and the time step to change.
-expect_error 3 "--time-step" simulate --n 300 --time-step 2e-6 --speed 1 --quiet
-expect_error 3 "step" simulate --n 300 --time-step 2e-6 --speed 1 --quiet
+# A blow-up (a step at the Rayleigh time in a 100 m/s gas) names the step and the time step to change.
+expect_error 3 "--time-step" simulate --n 300 --time-step 5e-8 --speed 100 --quiet
+expect_error 3 "step" simulate --n 300 --time-step 5e-8 --speed 100 --quiet
 
 # JSON that a strict parser reads, with mu = inf as a string.
 if "$granjam" impact --mu inf --tangential-velocity 0.5 --json >"$out" 2>"$err" &&
@@ -108,6 +108,8 @@ if "$granjam" simulate --dim 2 --n 300 --steps 200 --phi-init 0.4 --phi-final 0.
 else
   fail "simulate -o / export of a packing file: $(cat "$err")"
 fi
+# A packing file carries its dimension: a --dim that contradicts it is refused (it was ignored).
+expect_error 2 "--dim" export "$cache/s.h5" --format xyz --dim 3 -o "$cache/x.xyz"
 # info: the contact network of a packing file, as JSON (2D, mu = 0.3 from the file) and as text.
 if "$granjam" simulate --dim 2 --n 300 --steps 3000 --phi-init 0.4 --phi-final 0.8 --quiet -o "$cache/d2.h5" >/dev/null 2>"$err" &&
   "$granjam" info "$cache/d2.h5" --json >"$out" 2>>"$err" &&
@@ -209,6 +211,52 @@ expect_error 2 "--check-interval" pack --n 300 --pressure 1e5 --check-interval 7
 expect_error 2 "--time-step" pack --n 300 --pressure 1e5 --time-step -1e-9 -o "$work/p.h5"
 expect_error 2 "--time-step" pack --n 300 --pressure 1e5 --time-step 1e-6 -o "$work/p.h5"  # above the Rayleigh time
 if [ -n "$(ls "$work")" ]; then fail "pack with bad input left files: $(ls "$work")"; else passed=$((passed + 1)); fi
+# The 2026-12-18 audit of bad input (each case below was a crash, a wrapped unsigned, an error
+# found only after the work, or a lost file before):
+expect_error 2 "--radius" pack --dim 2 --n 300 --pressure 1 --radius 1e300 -o "$work/p.h5"    # was a segfault
+expect_error 2 "--radius" simulate --n 300 --steps 10 --radius 1e-300 --quiet                   # was blamed on --n
+expect_error 2 "--size-ratio" pack --n 300 --pressure 1e5 --size-ratio 1e300 -o "$work/p.h5"
+expect_error 2 "--density" simulate --n 300 --steps 10 --density 1e-300 --quiet              # was blamed on --time-step
+expect_error 2 "--radius" impact --radius 1e300                                             # was blamed on --time-step
+expect_error 2 "--seed" pack --n 300 --pressure 1e5 --seed -1 -o "$work/p.h5"                # ran with seed 2^64 - 1
+expect_error 2 "--max-steps" pack --n 300 --pressure 1e5 --max-steps -1 -o "$work/p.h5"
+expect_error 2 "--control-interval" pack --n 300 --pressure 1e5 --control-interval -1 -o "$work/p.h5"
+expect_error 2 "--steps" simulate --n 300 --steps -1 --quiet                                  # ran for ever
+expect_error 2 "--check-interval" pack --n 300 --pressure 1e5 --check-interval 0 -o "$work/p.h5"
+expect_error 2 "--rattler-min-contacts" pack --n 300 --pressure 1e5 --rattler-min-contacts 100 -o "$work/p.h5"
+expect_error 2 "--pressure-tolerance" pack --n 300 --pressure 1e5 --pressure-tolerance 2 -o "$work/p.h5"
+expect_error 2 "--keep-ladder" pack --n 300 --pressure 1e5 --keep-ladder -o "$work/p.h5"
+expect_error 2 "--restitution" pack --n 300 --pressure 1e5 --restitution 0.5 --damping-coefficient 0.1 -o "$work/p.h5"
+expect_error 2 "--n" pack --n 99999999999999 --pressure 1e5 -o "$work/p.h5"                   # was std::bad_alloc
+expect_error 2 "--n" pack --n 1000000000 --pressure 1e5 -o "$work/p.h5"
+expect_error 2 "--n" simulate --n 99999999999 --quiet
+expect_error 2 "--phi-final" simulate --n 300 --steps 10 --phi-final 0.99 --quiet          # was a blow-up (exit 3)
+expect_error 2 "--phi-final" simulate --dim 2 --n 300 --steps 10 --phi-final 0.95 --quiet
+expect_error 2 "--time-step" simulate --n 300 --steps 10 --time-step 1 --quiet               # above the Rayleigh time
+# /proc takes no new files, though access(W_OK) says yes to root: these ran all their work and
+# then failed with "internal error" (exit 1).
+expect_error 2 "--output" pack --n 300 --pressure 1e5 -o /proc/granjam-test.h5
+expect_error 2 "--output" simulate --n 300 --steps 10 --quiet -o /proc/granjam-test.h5
+expect_error 2 "--csv" theory --table mu --csv /proc/granjam-test.csv
+expect_error 2 "--out" reproduce --out /proc/granjam-test
+expect_error 2 "--cache" bench --dim 2 --n 50 --steps 10 --cache /proc/granjam-test
+expect_error 2 "--jobs" reproduce --out "$work/r" --jobs 0                                     # started the recipe
+expect_error 2 "--python" reproduce --out "$work/r" --python /tmp
+# bench checks the engine's options before it builds (and caches) the standard packing.
+expect_error 2 "--skin" bench --dim 2 --n 50 --steps 10 --cache "$work/cache" --skin 0
+expect_error 2 "--time-step" bench --dim 2 --n 50 --steps 10 --cache "$work/cache" --time-step nan
+expect_error 2 "--packing" bench --dim 3 --packing "$work" --steps 10
+if [ -n "$(ls "$work")" ]; then fail "bad input left files: $(ls "$work")"; else passed=$((passed + 1)); fi
+# --checkpoint on the --output path: the run wrote the packing, then removed it as its checkpoint.
+echo "a file to keep" >"$work/keep.h5"
+expect_error 2 "--checkpoint" pack --n 300 --pressure 1e5 --quiet -o "$work/keep.h5" --checkpoint "$work/keep.h5"
+if [ "$(cat "$work/keep.h5")" = "a file to keep" ]; then passed=$((passed + 1)); else fail "pack clobbered $work/keep.h5"; fi
+# A binary file read as a LAMMPS data file: one printable line, not the file's raw bytes.
+head -c 4000 /dev/urandom | tr -d '\n' >"$work/noise.data"
+expect_error 2 "noise.data" export "$work/noise.data" -o "$work/x.xyz" --format xyz
+if LC_ALL=C grep -q -P '[^\x20-\x7e]' "$err"; then fail "export of a binary file printed non-printable bytes"; else passed=$((passed + 1)); fi
+expect_error 2 "is a directory" export "$work" -o "$work/x.xyz" --format xyz
+rm -rf "${work:?}"/*
 
 # pack: a run killed with SIGKILL after a checkpoint, resumed (on another thread count), writes
 # the same bytes as an uninterrupted run; the summary JSON parses; info reads the result.

@@ -75,6 +75,12 @@ bad phi "phi.toml:6: key 'phi_init'" $'[campaign]\noutput = "x"\n[grid]\nmu = [0
 bad flag "flag.toml:6: key 'jamming': must be true or false" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3]\n[pack]\njamming = 1'
 bad reserved "key 'output': set by granjam sweep itself" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3]\n[pack]\noutput = "y.h5"'
 bad no_output "needs output" $'[campaign]\ncheckpoint_every = 5\n[grid]\nmu = [0.3]'
+bad check "key 'check': set by granjam sweep itself" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3]\n[pack]\ncheck = true'
+bad seed "--seed: must be a whole number" $'[campaign]\noutput = "x"\n[grid]\nseed = [-1]\n[pack]\npressure = 1e6\nn = 150'
+bad unwritable "output: cannot write '/proc/granjam-sweep-test'" $'[campaign]\noutput = "/proc/granjam-sweep-test"\n[grid]\nmu = [0.3]\n[pack]\npressure = 1e6\nn = 150'
+# A flag spelt with an underscore reaches pack as --keep-ladder (it was passed as --keep_ladder,
+# which pack did not know); pack then refuses it without --jamming, naming it.
+bad underscore_flag "key 'keep_ladder' (unit mu0.3): keeps the rungs" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3]\n[pack]\npressure = 1e6\nn = 150\nkeep_ladder = true'
 expect_error 2 "missing.toml" sweep "$work/missing.toml"
 expect_error 2 "--status" sweep --status "$work"
 if ls "$work" | grep -q -v '\.toml$'; then fail "bad campaigns left $(ls "$work" | grep -v '\.toml$')"; else passed=$((passed + 1)); fi

@@ -43,13 +43,13 @@ std::string name_part(const std::string& v) {
 }
 
 void append_setting(std::vector<std::string>& args, const Setting& s, bool is_flag) {
-  if (is_flag) {
-    if (s.value == "true") args.push_back("--" + s.key);
-    return;
-  }
-  std::string option = "--" + s.key;
+  std::string option = "--" + s.key;  // keep_ladder -> --keep-ladder, flags and options alike
   for (char& c : option)
     if (c == '_') c = '-';
+  if (is_flag) {
+    if (s.value == "true") args.push_back(option);
+    return;
+  }
   args.push_back(option);
   args.push_back(s.value);
 }
@@ -91,7 +91,9 @@ Campaign read_campaign(const std::string& path, const KeyCheck& check) {
   if (c.output.empty()) throw InputError(where(path, *head), "[campaign] needs output = \"DIR\"");
 
   // Keys the sweep itself sets for every unit.
-  const std::set<std::string> reserved = {"output", "o", "checkpoint", "checkpoint_every", "resume", "json", "quiet", "help"};
+  // ("check" would make pack only check its options: a unit that never writes its packing.)
+  const std::set<std::string> reserved = {"output", "o",     "checkpoint", "checkpoint_every", "resume",
+                                          "json",   "quiet", "help",       "check"};
   auto checked = [&](const std::string& key, const toml::node& n, bool& is_flag) {
     if (reserved.count(key))
       throw InputError(where(path, n), fmt::format("key '{}': set by granjam sweep itself, not by the campaign", key));

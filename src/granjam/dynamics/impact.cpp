@@ -132,8 +132,8 @@ ImpactResult run_impact(const ImpactSetup& s) {
 ImpactResult simulate_impact(const ImpactSetup& s) {
   if (s.dim != 2 && s.dim != 3) throw InputError("--dim", fmt::format("must be 2 or 3 (got {})", s.dim));
   validate_material(s.material, "--youngs-modulus", "--poisson", "--density");
-  require_positive("--radius", s.radius1);
-  if (s.radius2) require_positive("--radius2", *s.radius2);
+  require_radius("--radius", s.radius1);
+  if (s.radius2) require_radius("--radius2", *s.radius2);
   require_positive("--normal-velocity", s.normal_velocity);
   require_finite("--tangential-velocity", s.tangential_velocity);
   for (double w : s.angular_velocity) require_finite("--angular-velocity", w);

@@ -328,9 +328,20 @@ ImportedState read_yade_source(const YadeSourceOptions& o) {
   s.contacts_file = o.interactions_file;
   const TextTable bodies = read_text_table(o.bodies_file, "bodies");
   const NumericTable& t = bodies.table;
+  const auto file_cell = bodies.directives.find("cell");
+  if (o.cell && file_cell != bodies.directives.end()) {
+    // --box is for files without a cell; one that contradicts the file's would give another phi.
+    for (int k = 0; k < 3; ++k)
+      if ((*o.cell)[k] != file_cell->second.values[k])
+        throw InputError("--box", fmt::format("{} line {} gives the cell ({} {} {}); --box ({} {} {}) differs: leave "
+                                              "--box out",
+                                              o.bodies_file, file_cell->second.line, file_cell->second.values[0],
+                                              file_cell->second.values[1], file_cell->second.values[2], (*o.cell)[0],
+                                              (*o.cell)[1], (*o.cell)[2]));
+  }
   if (o.cell) {
     s.hi = *o.cell;
-  } else if (const auto it = bodies.directives.find("cell"); it != bodies.directives.end()) {
+  } else if (const auto it = file_cell; it != bodies.directives.end()) {
     for (int k = 0; k < 3; ++k) s.hi[k] = it->second.values[k];
     s.box_line = it->second.line;
   } else {

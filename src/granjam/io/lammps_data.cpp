@@ -105,10 +105,14 @@ class Reader {
     std::size_t line = 0;
     while (std::getline(in, raw)) {
       ++line;
-      if (line == 1) continue;  // the title, whatever it says (as in LAMMPS)
+      if (line == 1) {  // the title, whatever it says (as in LAMMPS), unless it is a binary file's signature
+        if (const auto format = binary_format_of(raw))
+          throw InputError(path_, fmt::format("is an {} file, not a LAMMPS data file", *format));
+        continue;
+      }
       handle_line(line, raw);
     }
-    if (in.bad()) throw InputError(path_, fmt::format("read error after line {}", line));
+    if (in.bad()) throw read_failure(path_, line);
     if (line == 0) fail(1, "empty file (no title line)");
     const std::size_t eof_line = line + 1;
     if (section_ == Section::Header) finish_header(eof_line);
@@ -120,7 +124,8 @@ class Reader {
 
  private:
   [[noreturn]] void fail(std::size_t line, const std::string& what) const {
-    throw InputError(path_, fmt::format("line {}: {}", line, what));
+    // One printable line, whatever bytes the file held (the message quotes its tokens).
+    throw InputError(path_, fmt::format("line {}: {}", line, printable_excerpt(what, 240)));
   }
 
   void handle_line(std::size_t line, const std::string& raw) {
@@ -137,7 +142,7 @@ class Reader {
     const auto tokens = split(content);
     switch (section_) {
       case Section::Header:
-        if (!is_number_start(content[0])) fail(line, fmt::format("cannot parse header line '{}'", content));
+        if (!is_number_start(content[0])) fail(line, fmt::format("cannot parse header line '{}'", printable_excerpt(content)));
         header_line(line, tokens);
         break;
       case Section::Atoms:
@@ -201,7 +206,7 @@ class Reader {
         if (number(i) != 0.0)
           fail(line, fmt::format("triclinic box (xy xz yz = {} {} {}) is not supported", tokens[0], tokens[1], tokens[2]));
     } else {
-      if (nnum == 0) fail(line, fmt::format("cannot parse header line '{}'", keyword));
+      if (nnum == 0) fail(line, fmt::format("cannot parse header line '{}'", printable_excerpt(keyword)));
       for (std::size_t i = 0; i < nnum; ++i)
         if (number(i) != 0.0)
           fail(line, fmt::format("unsupported header line '{}' (granjam reads atom_style sphere in an orthogonal box)",

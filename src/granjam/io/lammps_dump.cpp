@@ -32,7 +32,7 @@ class DumpReader {
       if (!step || frame.timestep == *step) kept = std::move(frame);
       if (step && kept) break;  // the asked frame is complete; later frames are not needed
     }
-    if (in_.bad()) throw InputError(path_, fmt::format("read error after line {}", line_));
+    if (in_.bad()) throw read_failure(path_, line_);
     if (seen.empty()) fail(line_ + 1, "empty file: no ITEM: TIMESTEP");
     if (!kept) {
       std::string list;

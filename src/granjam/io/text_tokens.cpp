@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 
 namespace granjam::io {
 namespace {
@@ -44,6 +45,28 @@ std::vector<std::string_view> split_fields(std::string_view s) {
     start = comma + 1;
   }
   return tokens;
+}
+
+std::string printable_excerpt(std::string_view s, std::size_t max_chars) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size() && i < max_chars; ++i) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    out += (c >= 0x20 && c < 0x7f) ? static_cast<char>(c) : '?';
+  }
+  if (s.size() > max_chars) out += "...";
+  return out;
+}
+
+std::optional<std::string> binary_format_of(std::string_view first_bytes) {
+  // The HDF5 superblock signature, at offset 0 of every file h5py and granjam write.
+  if (first_bytes.substr(0, 8) == std::string_view("\x89HDF\r\n\x1a\n", 8)) return "HDF5";
+  return std::nullopt;
+}
+
+InputError read_failure(const std::string& path, std::size_t line) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return InputError(path, "is a directory, not a file");
+  return InputError(path, "read error after line " + std::to_string(line));
 }
 
 std::string join(const std::vector<std::string_view>& tokens, std::size_t from) {

@@ -74,7 +74,7 @@ TextTable read_text_table(const std::string& path, const std::string& what) {
     }
     t.table.add_row(path, line, tokens);
   }
-  if (in.bad()) throw InputError(path, fmt::format("read error after line {}", line));
+  if (in.bad()) throw read_failure(path, line);
   if (!header) fail(line + 1, fmt::format("no header line naming the columns of the {}", what));
   if (const auto it = t.directives.find("count"); it != t.directives.end()) {
     const double declared = it->second.values[0];

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <unistd.h>
+
 #include <fmt/format.h>
 
 #include "granjam/util/errors.hpp"
@@ -22,6 +24,29 @@ void require_non_negative(const std::string& parameter, double value) {
   if (!(value >= 0.0)) throw InputError(parameter, fmt::format("must be zero or positive (got {})", value));
 }
 
+void require_in_range(const std::string& parameter, double value, double lo, double hi, const std::string& unit) {
+  require_finite(parameter, value);
+  if (!(value >= lo && value <= hi))
+    throw InputError(parameter, fmt::format("must lie in [{:g}, {:g}] {} (got {:g}; granjam works in SI units)", lo, hi,
+                                            unit, value));
+}
+
+void require_radius(const std::string& parameter, double value) {
+  require_positive(parameter, value);
+  require_in_range(parameter, value, kMinRadius, kMaxRadius, "m");
+}
+
+void require_grain_count(const std::string& parameter, double n) {
+  constexpr double kMaxIndex = 2147483647.0;  // grain indices are int
+  if (!(n <= kMaxIndex)) throw InputError(parameter, fmt::format("{:.0f} grains: at most {:.0f} (32-bit grain indices)", n, kMaxIndex));
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return;  // unknown: let the allocation decide
+  const double memory = static_cast<double>(pages) * static_cast<double>(page), need = n * kBytesPerGrain;
+  if (need > memory)
+    throw InputError(parameter, fmt::format("{:.0f} grains need about {:.3g} GiB, more than this machine's {:.3g} GiB", n,
+                                            need / 1073741824.0, memory / 1073741824.0));
+}
+
 void require_poisson_ratio(const std::string& parameter, double value) {
   if (!(value > -1.0 && value < 0.5))
     throw InputError(parameter, fmt::format("must lie in (-1, 0.5) (got {})", value));
@@ -39,8 +64,10 @@ void require_restitution(const std::string& parameter, double value) {
 void validate_material(const Material& m, const std::string& youngs_name, const std::string& poisson_name,
                        const std::string& density_name) {
   require_positive(youngs_name, m.youngs_modulus);
+  require_in_range(youngs_name, m.youngs_modulus, kMinModulus, kMaxModulus, "Pa");
   require_poisson_ratio(poisson_name, m.poisson_ratio);
   require_positive(density_name, m.density);
+  require_in_range(density_name, m.density, kMinDensity, kMaxDensity, "kg/m^3");
 }
 
 Material material_from_options(const std::optional<double>& youngs_modulus, const std::optional<double>& shear_modulus,
@@ -49,12 +76,15 @@ Material material_from_options(const std::optional<double>& youngs_modulus, cons
     throw InputError("--shear-modulus", "give either --youngs-modulus or --shear-modulus, not both");
   require_poisson_ratio("--poisson", poisson_ratio);
   require_positive("--density", density);
+  require_in_range("--density", density, kMinDensity, kMaxDensity, "kg/m^3");
   if (youngs_modulus) {
     require_positive("--youngs-modulus", *youngs_modulus);
+    require_in_range("--youngs-modulus", *youngs_modulus, kMinModulus, kMaxModulus, "Pa");
     return Material{*youngs_modulus, poisson_ratio, density};
   }
   const double g = shear_modulus.value_or(29e9);
   require_positive("--shear-modulus", g);
+  require_in_range("--shear-modulus", g, kMinModulus, kMaxModulus, "Pa");
   return Material::from_shear_modulus(g, poisson_ratio, density);
 }
 

@@ -13,10 +13,24 @@ void require_positive(const std::string& parameter, double value);
 void require_non_negative(const std::string& parameter, double value);
 void require_finite(const std::string& parameter, double value);
 void require_poisson_ratio(const std::string& parameter, double value);
+/// Finite and within [lo, hi]; the message gives the range with `unit` and says that granjam
+/// works in SI units (the ranges below keep every derived scale a normal double).
+void require_in_range(const std::string& parameter, double value, double lo, double hi, const std::string& unit);
+/// Grain radii, in metres: [1e-12, 1e6]. A radius of 1e300 made the gas's box infinite (a crash).
+inline constexpr double kMinRadius = 1e-12, kMaxRadius = 1e6;
+void require_radius(const std::string& parameter, double value);
+/// Moduli in Pa, [1e-6, 1e15]; densities in kg/m^3, [1e-6, 1e9]: the Rayleigh time
+/// R sqrt(rho / G) then lies between 1e-23 s and 1e13 s for any radius above.
+inline constexpr double kMinModulus = 1e-6, kMaxModulus = 1e15, kMinDensity = 1e-6, kMaxDensity = 1e9;
 /// mu in [0, inf]; +inf is allowed (contacts never slide), NaN is not.
 void require_friction(const std::string& parameter, double value);
 /// e in (0, 1].
 void require_restitution(const std::string& parameter, double value);
+/// A number of grains that the engine can index (32-bit grain indices) and that fits in this
+/// machine's memory at about kBytesPerGrain each (the engine held 0.78 GiB for 10^6 dense
+/// spheres, docs/benchmarks.md, "Memory and scale"; the estimate leaves room for a rebuild).
+inline constexpr double kBytesPerGrain = 1000.0;
+void require_grain_count(const std::string& parameter, double n);
 /// Validates every field, naming it with `prefix` (e.g. "--" for CLI options).
 void validate_material(const Material& m, const std::string& youngs_name, const std::string& poisson_name,
                        const std::string& density_name);

@@ -48,12 +48,19 @@ void PackProtocolSettings::validate() const {
   require_positive("--torque-tolerance", criteria.torque_tolerance);
   require_positive("--kinetic-tolerance", criteria.kinetic_tolerance);
   require_positive("--pressure-tolerance", criteria.pressure_tolerance);
+  if (!(criteria.pressure_tolerance < 1.0))
+    throw InputError("--pressure-tolerance",
+                     fmt::format("must be below 1: a relative error of the pressure (got {})", criteria.pressure_tolerance));
   require_non_negative("--force-threshold", criteria.force_bearing_threshold);
-  if (criteria.rattler_min_contacts < 1)
-    throw InputError("--rattler-min-contacts", fmt::format("must be at least 1 (got {})", criteria.rattler_min_contacts));
+  // A grain in D dimensions touches at most its kissing number of equal grains (12 in 3D, 6 in
+  // 2D); a bidisperse or polydisperse packing can give a large grain more, so the bound is loose.
+  if (criteria.rattler_min_contacts < 1 || criteria.rattler_min_contacts > 64)
+    throw InputError("--rattler-min-contacts",
+                     fmt::format("must lie between 1 and 64 (got {})", criteria.rattler_min_contacts));
   if (control_interval < 1) throw InputError("--control-interval", "must be at least 1");
   if (check_interval < control_interval || check_interval % control_interval != 0)
-    throw InputError("--check-interval", fmt::format("must be a multiple of the control interval ({})", control_interval));
+    throw InputError("--check-interval", fmt::format("must be a positive multiple of --control-interval ({}; got {})",
+                                                     control_interval, check_interval));
   if (max_steps < 1) throw InputError("--max-steps", "must be at least 1");
   if (time_step) {
     require_positive("--time-step", *time_step);

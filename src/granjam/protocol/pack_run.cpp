@@ -22,6 +22,7 @@ double PackOptions::initial_fraction() const { return phi_init.value_or(default_
 PackProtocolSettings validated_pack_settings(const PackOptions& o) {
   if (o.dim != 2 && o.dim != 3) throw InputError("--dim", fmt::format("must be 2 or 3 (got {})", o.dim));
   if (o.n < 2) throw InputError("--n", fmt::format("must be at least 2 (got {})", o.n));
+  require_grain_count("--n", static_cast<double>(o.n));
   require_friction("--mu", o.mu);
   validate(o.sizes);
   const double phi = o.initial_fraction();

@@ -14,7 +14,11 @@
 namespace granjam {
 
 void validate(const GrainSizes& g) {
-  require_positive("--radius", g.radius);
+  require_radius("--radius", g.radius);
+  // The largest grain too (--size-ratio is bounded only below).
+  if (g.size_ratio >= 1.0 && std::isfinite(g.size_ratio) && !(g.radius * g.size_ratio <= kMaxRadius))
+    throw InputError("--size-ratio", fmt::format("makes the large grains' radius {:g} m, above {:g} m (granjam works in SI "
+                                                 "units)", g.radius * g.size_ratio, kMaxRadius));
   if (!(g.size_ratio >= 1.0 && std::isfinite(g.size_ratio)))
     throw InputError("--size-ratio", fmt::format("must be at least 1 (got {})", g.size_ratio));
   if (!(g.polydispersity >= 0.0 && g.polydispersity < 1.0))

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "granjam/material/validate.hpp"
 #include "granjam/util/errors.hpp"
 
 namespace granjam {
@@ -21,7 +22,7 @@ GasState<D> random_gas(const std::vector<double>& radii, double density, double 
   if (n < 2) throw InputError("--n", fmt::format("must be at least 2 (got {})", n));
   double volume = 0.0, radius = 0.0;  // radius: the largest
   for (double r : radii) {
-    if (!(r > 0.0 && std::isfinite(r))) throw InputError("--radius", fmt::format("must be positive (got {})", r));
+    require_radius("--radius", r);
     volume += grain_volume<D>(r);
     radius = std::max(radius, r);
   }
