@@ -87,7 +87,7 @@ io::LammpsData<D> standard_packing(const BenchOptions& o, std::string& source) {
     try {
       return io::read_lammps_data<D>(*o.packing);
     } catch (const InputError& e) {  // the reader names the file; the user gave it as --packing
-      throw InputError("--packing", fmt::format("'{}' is not a {}D LAMMPS data file: {}", *o.packing, D, e.what()));
+      throw InputError("--packing", fmt::format("'{}' (a {}D LAMMPS data file expected): {}", *o.packing, D, e.what()));
     }
   }
   const auto dir = cache_directory(o);

@@ -246,6 +246,7 @@ expect_error 2 "--python" reproduce --out "$work/r" --python /tmp
 expect_error 2 "--skin" bench --dim 2 --n 50 --steps 10 --cache "$work/cache" --skin 0
 expect_error 2 "--time-step" bench --dim 2 --n 50 --steps 10 --cache "$work/cache" --time-step nan
 expect_error 2 "--packing" bench --dim 3 --packing "$work" --steps 10
+expect_error 2 "--steps-per-contact" impact --steps-per-contact 1e12                          # ran for ever
 if [ -n "$(ls "$work")" ]; then fail "bad input left files: $(ls "$work")"; else passed=$((passed + 1)); fi
 # --checkpoint on the --output path: the run wrote the packing, then removed it as its checkpoint.
 echo "a file to keep" >"$work/keep.h5"
@@ -256,6 +257,8 @@ head -c 4000 /dev/urandom | tr -d '\n' >"$work/noise.data"
 expect_error 2 "noise.data" export "$work/noise.data" -o "$work/x.xyz" --format xyz
 if LC_ALL=C grep -q -P '[^\x20-\x7e]' "$err"; then fail "export of a binary file printed non-printable bytes"; else passed=$((passed + 1)); fi
 expect_error 2 "is a directory" export "$work" -o "$work/x.xyz" --format xyz
+printf '\x89HDF\r\n\x1a\n' >"$work/fake.h5data"
+expect_error 2 "is an HDF5 file, not a LAMMPS data file" bench --dim 3 --packing "$work/fake.h5data" --steps 10
 rm -rf "${work:?}"/*
 
 # pack: a run killed with SIGKILL after a checkpoint, resumed (on another thread count), writes

@@ -139,8 +139,9 @@ ImpactResult simulate_impact(const ImpactSetup& s) {
   for (double w : s.angular_velocity) require_finite("--angular-velocity", w);
   require_friction("--mu", s.friction);
   require_restitution("--restitution", s.restitution);
-  if (!(s.steps_per_contact >= 10.0 && std::isfinite(s.steps_per_contact)))
-    throw InputError("--steps-per-contact", fmt::format("must be at least 10 (got {})", s.steps_per_contact));
+  // At most 1e8: the run lasts up to 100 contact times, 1e10 steps (hours) at the bound.
+  if (!(s.steps_per_contact >= 10.0 && s.steps_per_contact <= 1e8))
+    throw InputError("--steps-per-contact", fmt::format("must lie in [10, 1e8] (got {})", s.steps_per_contact));
   return s.dim == 2 ? run_impact<2>(s) : run_impact<3>(s);
 }
 

@@ -58,8 +58,9 @@ std::string printable_excerpt(std::string_view s, std::size_t max_chars) {
 }
 
 std::optional<std::string> binary_format_of(std::string_view first_bytes) {
-  // The HDF5 superblock signature, at offset 0 of every file h5py and granjam write.
-  if (first_bytes.substr(0, 8) == std::string_view("\x89HDF\r\n\x1a\n", 8)) return "HDF5";
+  // The HDF5 superblock signature "\x89HDF\r\n\x1a\n", at offset 0 of every file h5py and granjam
+  // write; its first five bytes are the whole first line that getline returns.
+  if (first_bytes.substr(0, 5) == std::string_view("\x89HDF\r", 5)) return "HDF5";
   return std::nullopt;
 }
 
