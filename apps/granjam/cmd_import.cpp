@@ -218,7 +218,10 @@ void execute(const ImportOptions& o, double mu, bool has_mu) {
   if (settings.density && !o.density) require_positive(o.grains, *settings.density);
   settings.force_threshold = o.force_threshold;
   settings.rattler_min_contacts = o.rattler_min_contacts;
-  settings.sliding_tolerance = parse_sliding_tolerances(o.sliding_tolerance).front();
+  const std::vector<double> tolerances = parse_sliding_tolerances(o.sliding_tolerance);
+  if (o.sliding_tolerance && tolerances.size() != 1)  // info takes a list; the imported file records one eps_s
+    throw InputError("--sliding-tolerance", fmt::format("takes one eps_s here (got '{}')", *o.sliding_tolerance));
+  settings.sliding_tolerance = tolerances.front();
   settings.force_tolerance = o.force_tolerance;
   settings.torque_tolerance = o.torque_tolerance;
   const int d = analysis::imported_dimension(state, dim);

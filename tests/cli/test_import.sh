@@ -186,6 +186,7 @@ expect_error 2 "--density" import yade "$work/nomass.csv" "$work/interactions.cs
 expect_error 2 "--step" import yade "$work/bodies.csv" "$work/interactions.csv" --step 3 -o "$bad"
 expect_error 2 "--box" import yade "$work/bodies.csv" "$work/interactions.csv" --box 1,1 -o "$bad"
 # --box against the file's own '# cell' line: it silently replaced it (phi came out 0).
+expect_error 2 "--sliding-tolerance" import yade "$work/bodies.csv" "$work/interactions.csv" --sliding-tolerance 1e-3,1e-2 -o "$bad"
 expect_error 2 "differs: leave --box out" import yade "$work/bodies.csv" "$work/interactions.csv" --box 1,2,3 -o "$bad"
 head -n 50 "$work/interactions.csv" >"$work/cutinter.csv"
 expect_error 2 "cutinter.csv: line 51: unexpected end of file: 48 rows, but line 1 declares 192" \
