@@ -286,6 +286,12 @@ done
 sleep 0.3
 kill -9 "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
+# Another --seed or --phi-init than the checkpoint's gas is refused (format 4; before, the run went
+# on from the old gas and wrote the new seed into the file), and the checkpoint stays usable.
+other_seed=(pack --n 800 --mu 0.3 --pressure 5e5 --inertial-number 1e-3 --quiet --seed 5)
+other_phi=("${pack_args[@]}" --phi-init 0.5)
+expect_error 2 "the checkpoint's gas was made with --n 800 --seed 4" "${other_seed[@]}" -o "$work/killed.h5" --resume
+expect_error 2 "--resume" "${other_phi[@]}" -o "$work/killed.h5" --resume
 if [ -e "$work/killed.h5" ]; then
   fail "pack finished before it could be killed (or left an output when killed)"
 elif ! OMP_NUM_THREADS=2 "$granjam" "${pack_args[@]}" -o "$work/killed.h5" --checkpoint-every 0.05 --resume \

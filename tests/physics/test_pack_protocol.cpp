@@ -296,24 +296,38 @@ TYPED_TEST(pack_protocol, resumed_checkpoint_ends_with_the_same_bits) {
   EXPECT_EQ(whole.last_result().state.z, resumed.last_result().state.z);
 }
 
-// Checkpoints of formats 1 and 2 still resume: made here from a format-3 checkpoint by the older
-// layouts. Format 2 lacks the trailing wall-clock seconds; format 1 also the relaxation setting in
-// its fingerprint and FIRE's fields. Under damped relaxation FIRE's state is never used, so both
+// Checkpoints of formats 1 to 3 still resume: made here from a format-4 checkpoint by the older
+// layouts. Format 3 lacks the gas's origin; format 2 also the trailing wall-clock seconds; format 1
+// also the relaxation setting in its fingerprint and FIRE's fields. Under damped relaxation FIRE's state is never used, so both
 // runs must end with the bits of an uninterrupted one.
-TEST(pack_protocol_resume, format_1_and_2_checkpoints_resume_with_the_same_bits) {
-  const PackProtocolSettings s = settings<3>(0.5, 1e-5);
+TEST(pack_protocol_resume, format_1_2_and_3_checkpoints_resume_with_the_same_bits) {
+  PackProtocolSettings s = settings<3>(0.5, 1e-5);
+  s.gas_origin = "--n 200 --seed 4";
   const GasState<3> gas = small_gas<3>(200, 4);
   const PackProtocol<3> whole = run_to_end(PackProtocol<3>(s, gas));
   PackProtocol<3> first(s, gas);
   for (int k = 0; k < 100; ++k) first.advance();
   ASSERT_FALSE(first.finished());
-  const std::string v3 = first.checkpoint(12.5);
-  const std::string magic3 = "granjam pack checkpoint, format 3";
-  const std::size_t header = 8 + magic3.size() + 4 + 8 + s.fingerprint().size();
-  ASSERT_EQ(v3.substr(8, magic3.size()), magic3);
+  const std::string v4 = first.checkpoint(12.5);
+  const std::string magic4 = "granjam pack checkpoint, format 4";
+  const std::size_t header = 8 + magic4.size() + 4 + 8 + s.fingerprint().size() + 8 + s.gas_origin.size();
+  ASSERT_EQ(v4.substr(8, magic4.size()), magic4);
   constexpr std::size_t kWallField = 8;
   constexpr std::size_t kFireFields = 1 + 4 * 8;  // active flag, alpha, step factor, two counters
-  const std::string body = v3.substr(header);
+  const std::string body = v4.substr(header);
+  // Format 3: no gas origin (it resumes under any, as before).
+  io::BinaryWriter v3;
+  v3.put_string("granjam pack checkpoint, format 3");
+  v3.put<std::int32_t>(3);
+  v3.put_string(s.fingerprint());
+  const std::string bytes3 = v3.bytes() + body;
+  PackProtocolSettings other_gas = s;
+  other_gas.gas_origin = "--n 200 --seed 5";
+  expect_same_bits(whole, run_to_end(PackProtocol<3>::resume(other_gas, bytes3)));
+  EXPECT_EQ(PackProtocol<3>::resume(s, bytes3).wall_seconds_before_resume(), 12.5);
+  // Format 4 resumes only under the gas it was made from.
+  expect_same_bits(whole, run_to_end(PackProtocol<3>::resume(s, v4)));
+  EXPECT_THROW((void)PackProtocol<3>::resume(other_gas, v4), InputError);
   io::BinaryWriter v2;
   v2.put_string("granjam pack checkpoint, format 2");
   v2.put<std::int32_t>(3);
@@ -330,7 +344,8 @@ TEST(pack_protocol_resume, format_1_and_2_checkpoints_resume_with_the_same_bits)
   const PackProtocol<3> resumed1 = run_to_end(PackProtocol<3>::resume(s, bytes1));
   expect_same_bits(whole, resumed1);
   // No reader takes another format's bytes for its own.
-  EXPECT_THROW((void)PackProtocol<3>::resume(s, v3.substr(0, v3.size() - kWallField)), InputError);
+  EXPECT_THROW((void)PackProtocol<3>::resume(s, v4.substr(0, v4.size() - kWallField)), InputError);
+  EXPECT_THROW((void)PackProtocol<3>::resume(s, bytes3.substr(0, bytes3.size() - kWallField)), InputError);
   EXPECT_THROW((void)PackProtocol<3>::resume(s, bytes2 + std::string(kWallField, '\0')), InputError);
 }
 

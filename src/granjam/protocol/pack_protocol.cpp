@@ -18,7 +18,10 @@ namespace {
 // Format 3 adds the wall-clock seconds of the run so far; format 2 added the relaxation method
 // and FIRE's state. Both older formats still resume: format 2 with no earlier wall time, format 1
 // also as damped relaxation state (FIRE starting afresh if --relaxation fire is given).
-constexpr const char* kCheckpointMagic = "granjam pack checkpoint, format 3";
+// Format 4 adds the gas's origin (PackProtocolSettings::gas_origin) after the fingerprint;
+// format 3 the wall-clock seconds, format 2 FIRE's state.
+constexpr const char* kCheckpointMagic = "granjam pack checkpoint, format 4";
+constexpr const char* kCheckpointMagicV3 = "granjam pack checkpoint, format 3";
 constexpr const char* kCheckpointMagicV2 = "granjam pack checkpoint, format 2";
 constexpr const char* kCheckpointMagicV1 = "granjam pack checkpoint, format 1";
 
@@ -254,6 +257,7 @@ std::string PackProtocol<D>::checkpoint(double wall_seconds) const {
   out.put_string(kCheckpointMagic);
   out.put<std::int32_t>(D);
   out.put_string(settings_.fingerprint());
+  out.put_string(settings_.gas_origin);
   engine_.save_state(out);
   out.put(stage_);
   out.put<std::uint64_t>(rung_);
@@ -278,12 +282,22 @@ PackProtocol<D> PackProtocol<D>::resume(const PackProtocolSettings& s, const std
     const std::string magic = in.get_string();
     const bool format1 = magic == kCheckpointMagicV1;
     const bool format2 = magic == kCheckpointMagicV2;
-    if (magic != kCheckpointMagic && !format1 && !format2)
+    const bool format3 = magic == kCheckpointMagicV3;
+    if (magic != kCheckpointMagic && !format1 && !format2 && !format3)
       throw InputError("--resume", "not a granjam pack checkpoint");
     const auto dim = in.get<std::int32_t>();
     if (dim != D) throw InputError("--resume", fmt::format("the checkpoint is a {}D packing, not {}D", dim, D));
     if (in.get_string() != s.fingerprint(!format1))
       throw InputError("--resume", "the checkpoint was written with other settings; resume with the same options");
+    // Formats 1-3 did not record the gas's options (--n, --seed, --phi-init, sizes): such a
+    // checkpoint resumes as before, on the user's word that they are the same.
+    if (!format1 && !format2 && !format3) {
+      const std::string origin = in.get_string();
+      if (origin != s.gas_origin)
+        throw InputError("--resume", fmt::format("the checkpoint's gas was made with {}, not {}; resume with the same "
+                                                 "options", origin.empty() ? "other options" : origin,
+                                                 s.gas_origin.empty() ? "these" : s.gas_origin));
+    }
     PackProtocol<D> p(s, Engine<D>::from_state(engine_settings_for(s, 1.0), in));
     in.get(p.stage_);
     p.rung_ = in.get<std::uint64_t>();

@@ -41,6 +41,10 @@ struct PackProtocolSettings {
   /// the run stops (BlowUpError) if it resolves a contact oscillation in fewer than
   /// kMinStepsPerOscillation steps (dynamics/time_step_advisor.hpp).
   std::optional<double> time_step;
+  /// The options that made the gas (--n, --seed, --phi-init, grain sizes; pack_run.cpp), which
+  /// the engine state alone does not show: a format-4 checkpoint stores them and resumes only
+  /// under the same. Empty where the caller built the gas itself (the tests).
+  std::string gas_origin;
 
   /// Throws InputError naming the option (pressures, tolerances, intervals).
   void validate() const;

@@ -70,6 +70,8 @@ PackProtocolSettings validated_pack_settings(const PackOptions& o) {
   s.check_interval = o.check_interval;
   s.max_steps = o.max_steps;
   s.time_step = o.time_step;
+  s.gas_origin = fmt::format("--n {} --seed {} --phi-init {:.17g} --radius {:.17g} --size-ratio {:.17g} --polydispersity {:.17g}",
+                             o.n, o.seed, phi, o.sizes.radius, o.sizes.size_ratio, o.sizes.polydispersity);
   s.validate();
   if (o.time_step) {
     // The Rayleigh time of the smallest grain bounds any DEM step; the advisor takes a fifth of it.
