@@ -152,6 +152,20 @@ def groups_of_campaigns(campaigns):
     return groups
 
 
+def analysed_files(summary):
+    """The packing files (real paths) an analysis's summary.json says it used; an empty set when it
+    cannot be read. A summary newer than its packings is kept only if it used exactly the series'
+    files: a sweep unit marked done late keeps its file's old time, and a directory copied with
+    its times (rsync -a) keeps theirs, so the times alone let a report count packings that its
+    analysis never read."""
+    try:
+        with open(summary) as f:
+            groups = json.load(f)["groups"]
+        return {os.path.realpath(p["file"]) for g in groups for p in g["packings"]}
+    except (OSError, ValueError, KeyError, TypeError):
+        return set()
+
+
 def run_analyses(granjam, outdir, groups, failures, quiet=False):
     """`granjam analyze` for every series {name: packing files}, into DIR/analysis/NAME; an analysis
     newer than all its packings and than the granjam executable is kept. A failed analysis goes into
@@ -162,7 +176,8 @@ def run_analyses(granjam, outdir, groups, failures, quiet=False):
         target = os.path.join(outdir, "analysis", group)
         summary = os.path.join(target, "summary.json")
         newest = max([os.path.getmtime(f) for f in files] + [os.path.getmtime(granjam)])
-        if os.path.exists(summary) and os.path.getmtime(summary) >= newest:
+        if os.path.exists(summary) and os.path.getmtime(summary) >= newest and analysed_files(summary) == {
+                os.path.realpath(f) for f in files}:
             dirs[group] = target
             continue
         if not quiet:

@@ -33,6 +33,27 @@ before=$(stat -c %Y "$work/r/packings/"*.h5 | sort | md5sum)
 grep -q "6 of 6 packings already done" "$work/log2" || fail "second run did not reuse: $(head -3 "$work/log2")"
 [ "$(stat -c %Y "$work/r/packings/"*.h5 | sort | md5sum)" = "$before" ] || fail "second run rewrote packings"
 
+# An analysis newer than its packings but made from fewer of them (a sweep unit marked done late
+# keeps its old file time; so does a directory copied with rsync -a) is redone, not kept for its
+# time alone: the report counted packings that its analysis never read.
+summary=$(ls "$work/r/analysis/"*/summary.json | head -1)
+"$python" - "$summary" <<'PY' || fail "could not edit $summary"
+import json, sys
+path = sys.argv[1]
+s = json.load(open(path))
+g = next(g for g in s["groups"] if len(g["packings"]) > 0)
+g["packings"] = g["packings"][:-1]
+json.dump(s, open(path, "w"))
+PY
+touch "$summary"
+"$granjam" reproduce --scale smoke --out "$work/r" --jobs 2 --no-figures 2>"$work/log3" || fail "third run exited $?"
+grep -q "analysing $(basename "$(dirname "$summary")")" "$work/log3" || fail "an analysis that missed a packing was kept: $(cat "$work/log3")"
+"$python" -c '
+import json, sys
+s = json.load(open(sys.argv[1]))
+assert all(len(g["packings"]) > 0 for g in s["groups"])
+' "$summary" || fail "the redone analysis is incomplete"
+
 # A run killed half-way leaves no packing that looks done, and the next run finishes the rest.
 "$granjam" reproduce --scale smoke --out "$work/k" --jobs 1 --quiet --no-figures &
 pid=$!
