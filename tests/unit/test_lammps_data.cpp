@@ -20,11 +20,14 @@
 
 #include "support/temp_dir.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -79,6 +82,40 @@ TEST(lammps_atomic_file, WritesAndReplacesContent) {
   EXPECT_EQ(text.substr(0, 4), "0\n1\n");
   EXPECT_EQ(text.substr(text.size() - 6), "99999\n");
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"out.txt"}) << "temporary files left behind";
+}
+
+// A killed writer's "<path>.tmp.<pid>.<n>" is removed by the next successful write of <path>
+// once its process is gone and it has not changed for kStaleTemporarySeconds; a live process's
+// temporary, a fresh one (a writer on another host may own it), another path's and a name of
+// another shape stay.
+TEST(lammps_atomic_file, StaleTemporariesOfDeadWritersAreRemoved) {
+  pid_t dead = 4194301;  // near the largest pid Linux gives: no process, in all likelihood
+  while (dead > 1000 && (::kill(dead, 0) == 0 || errno != ESRCH)) --dead;
+  ASSERT_GT(dead, 1000) << "no free pid found";
+  TempDir dir;
+  const std::string path = dir.file("out.h5");
+  const auto old_time = fs::file_time_type::clock::now() - std::chrono::seconds(io::kStaleTemporarySeconds + 60);
+  auto leftover = [&](const std::string& name, bool old) {
+    write_text(dir.file(name), "partial");
+    if (old) fs::last_write_time(dir.file(name), old_time);
+  };
+  const std::string stale = fmt::format("out.h5.tmp.{}.7", dead);
+  const std::string live = fmt::format("out.h5.tmp.{}.3", static_cast<long>(::getppid()));
+  const std::string fresh = fmt::format("out.h5.tmp.{}.8", dead);
+  const std::string other = fmt::format("other.h5.tmp.{}.1", dead);
+  const std::string odd = fmt::format("out.h5.tmp.{}.x", dead);
+  leftover(stale, true);
+  leftover(live, true);
+  leftover(fresh, false);
+  leftover(other, true);
+  leftover(odd, true);
+  io::write_file_atomically(path, [](std::ostream& os) { os << "complete\n"; });
+  EXPECT_EQ(read_text(path), "complete\n");
+  std::vector<std::string> expected = {"out.h5", live, fresh, other, odd};
+  std::sort(expected.begin(), expected.end());
+  std::vector<std::string> entries = dir.entries();
+  std::sort(entries.begin(), entries.end());
+  EXPECT_EQ(entries, expected);
 }
 
 TEST(lammps_atomic_file, ThrowingWriterLeavesOldFileAndNoTemporary) {

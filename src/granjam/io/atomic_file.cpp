@@ -1,10 +1,14 @@
 #include "granjam/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <array>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -143,6 +147,35 @@ TemporaryFile create_temporary(const std::string& path) {
   return TemporaryFile(fd, temp);
 }
 
+/// Removes "<path>.tmp.<pid>.<counter>" files left by killed writers of the same path: those whose
+/// process no longer runs on this machine and that have not changed for kStaleTemporarySeconds
+/// (a writer on another host of a shared file system, whose pid means nothing here, keeps its
+/// file changing while it writes). Best effort: an entry that cannot be examined is left alone.
+void remove_stale_temporaries(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path target(path);
+  const std::string prefix = target.filename().string() + ".tmp.";
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const auto now = fs::file_time_type::clock::now();
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = name.substr(prefix.size());  // "<pid>.<counter>"
+    const auto dot = rest.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == rest.size() ||
+        rest.find_first_not_of("0123456789.") != std::string::npos || rest.find('.', dot + 1) != std::string::npos)
+      continue;
+    const long pid = std::strtol(rest.substr(0, dot).c_str(), nullptr, 10);
+    if (pid <= 0 || pid == static_cast<long>(::getpid())) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    std::error_code tec;
+    const auto changed = fs::last_write_time(it->path(), tec);
+    if (tec || now - changed < std::chrono::seconds(kStaleTemporarySeconds)) continue;
+    fs::remove(it->path(), tec);
+  }
+}
+
 /// fsync, close, rename onto `path`, then make the rename durable.
 void commit_temporary(TemporaryFile& file, const std::string& path) {
   while (::fsync(file.fd()) != 0) {
@@ -153,6 +186,7 @@ void commit_temporary(TemporaryFile& file, const std::string& path) {
     fail(path, fmt::format("renaming '{}' onto it", file.name()), errno);
   file.commit();
   sync_directory(path);
+  remove_stale_temporaries(path);
 }
 
 }  // namespace

@@ -7,6 +7,9 @@
 
 namespace granjam::io {
 
+/// Age after which a dead writer's temporary file of the same path is removed (seconds).
+inline constexpr long kStaleTemporarySeconds = 600;
+
 /// Writes a file so that `path` either keeps its previous content (or stays absent) or holds the
 /// complete new content, never a part of it:
 ///   1. `writer` writes into a new temporary file in the directory of `path`, named
@@ -22,7 +25,11 @@ namespace granjam::io {
 /// reason (strerror); an exception thrown by `writer` is propagated unchanged.
 ///
 /// A run killed between steps 1 and 3 can leave a "<path>.tmp.*" file behind, but never a partial
-/// file at `path`. The new file gets the default permissions (0666 minus the umask), not those of
+/// file at `path`. The next successful write of `path` removes such leftovers: those whose
+/// process no longer runs on this machine and that have not changed for kStaleTemporarySeconds
+/// (10 minutes; a writer on another host of a shared file system keeps its file changing). Before
+/// 2026-12-18 nothing removed them, and every killed leg of a long run left a checkpoint-sized
+/// file (600 MB at N = 10^6). The new file gets the default permissions (0666 minus the umask), not those of
 /// the file it replaces; a symbolic link at `path` is replaced by the file, not followed.
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& writer);
 
