@@ -72,6 +72,21 @@ TEST(import_tokens, fields_and_digits) {
   EXPECT_EQ(io::significant_digits("100"), 1);
 }
 
+// Messages that quote a file's bytes stay one printable line; an HDF5 file is named as such; a
+// directory opened as a text file is named as one.
+TEST(import_tokens, printable_excerpts_and_binary_signatures) {
+  EXPECT_EQ(io::printable_excerpt("abc def"), "abc def");
+  EXPECT_EQ(io::printable_excerpt(std::string("a\0b\x89\n\x7f", 6)), "a?b???");
+  EXPECT_EQ(io::printable_excerpt(std::string(100, 'x'), 10), "xxxxxxxxxx...");
+  EXPECT_EQ(io::binary_format_of(std::string("\x89HDF\r", 5)), std::optional<std::string>("HDF5"));
+  EXPECT_EQ(io::binary_format_of(std::string("\x89HDF\r\n\x1a\n\0\0", 10)), std::optional<std::string>("HDF5"));
+  EXPECT_FALSE(io::binary_format_of("LAMMPS data file").has_value());
+  EXPECT_FALSE(io::binary_format_of("").has_value());
+  TempDir dir;
+  EXPECT_NE(std::string(io::read_failure(dir.path().string(), 0).what()).find("is a directory"), std::string::npos);
+  EXPECT_EQ(std::string(io::read_failure(dir.file("x"), 7).what()), "read error after line 7");
+}
+
 TEST(import_dump, frames_by_timestep) {
   TempDir dir;
   const std::string path = dir.file("a.dump");
