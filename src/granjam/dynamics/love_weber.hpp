@@ -1,6 +1,6 @@
 // The Love–Weber stress of a set of contacts, the one routine behind every stress granjam
 // reports: the engine's observables (and so the pressure controller of the protocol) and the
-// contact-network analysis of a packing file (docs/models.md, "Stress"):
+// contact-network analysis of a packing file (docs/analysis.md, (A13)):
 //   sigma_ab = (1/V) sum_contacts r_a F_b,
 // r = x_j - x_i the minimum-image branch vector, F the force on j; positive in compression.
 #pragma once

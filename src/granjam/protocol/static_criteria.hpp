@@ -1,4 +1,4 @@
-// Static equilibrium of a packing (docs/protocol.md, "Relaxation"): the criteria the protocol
+// Static equilibrium of a packing (docs/protocol.md, "Static equilibrium"): the criteria the protocol
 // stops on, measured on the engine's current state with the contact-network routines of
 // granjam info (analysis/contact_network.hpp), so that the file and the criteria agree.
 #pragma once
