@@ -20,6 +20,7 @@
 #include "granjam/dynamics/engine.hpp"
 #include "granjam/dynamics/observables.hpp"
 #include "granjam/io/lammps_data.hpp"
+#include "granjam/io/packing_file.hpp"
 #include "granjam/material/validate.hpp"
 #include "granjam/setup/dense_packing.hpp"
 #include "granjam/setup/periodic_tiling.hpp"
@@ -84,6 +85,15 @@ template <int D>
 io::LammpsData<D> standard_packing(const BenchOptions& o, std::string& source) {
   if (o.packing) {
     source = *o.packing;
+    if (io::is_hdf5_file(*o.packing)) {  // a granjam packing file: its grains, velocities and box
+      if (const int dim = io::packing_dimension(*o.packing); dim != D)
+        throw InputError("--packing", fmt::format("'{}' is a {}D packing file (got --dim {})", *o.packing, dim, D));
+      io::Packing<D> p = io::read_packing<D>(*o.packing);
+      io::LammpsData<D> data;
+      data.box = p.box;
+      data.particles = std::move(p.particles);
+      return data;
+    }
     try {
       return io::read_lammps_data<D>(*o.packing);
     } catch (const InputError& e) {  // the reader names the file; the user gave it as --packing
@@ -185,7 +195,9 @@ void register_bench(CLI::App& app) {
   add_friction_option(*cmd, o->mu, "friction coefficient (default 0.3)");
   cmd->add_option("--time-step", o->time_step, "time step [s]")->capture_default_str();
   cmd->add_option("--skin", o->skin, "Verlet skin [m]")->capture_default_str();
-  cmd->add_option("--packing", o->packing, "LAMMPS data file to run instead of the standard packing");
+  cmd->add_option("--packing", o->packing,
+                  "packing to run instead of the standard one: a LAMMPS data file or a granjam packing file "
+                  "(HDF5; its grains, with bench's material and --mu)");
   cmd->add_option("--cache", o->cache, "directory of cached standard packings (default ~/.cache/granjam)");
   cmd->add_flag("--json", o->json, "print one JSON object {\"runs\": [...]}");
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");

@@ -23,13 +23,6 @@ struct ExportOptions {
   int dim = 3;
 };
 
-bool is_hdf5(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char signature[8] = {};
-  in.read(signature, 8);
-  return in && std::string(signature, 8) == std::string("\x89HDF\r\n\x1a\n", 8);
-}
-
 template <int D>
 void write_as(const ExportOptions& o, const PeriodicBox<D>& box, const Particles<D>& grains) {
   if (o.format == "lammps-data")
@@ -68,7 +61,7 @@ void register_export(CLI::App& app) {
     if (o->format != "lammps-data" && o->format != "lammps-dump" && o->format != "xyz" && o->format != "vtk")
       throw InputError("--format", fmt::format("must be lammps-data, lammps-dump, xyz or vtk (got '{}')", o->format));
     require_writable_output("--output", o->output);
-    const bool hdf5 = is_hdf5(o->input);
+    const bool hdf5 = io::is_hdf5_file(o->input);
     const int dim = hdf5 ? io::packing_dimension(o->input) : o->dim;
     if (hdf5 && dim_option->count() > 0 && o->dim != dim)
       throw InputError("--dim", fmt::format("'{}' is a {}D packing file (got --dim {}); a packing file carries its "

@@ -110,6 +110,23 @@ else
 fi
 # A packing file carries its dimension: a --dim that contradicts it is refused (it was ignored).
 expect_error 2 "--dim" export "$cache/s.h5" --format xyz --dim 3 -o "$cache/x.xyz"
+# bench --packing takes a packing file too, and starts from its grains: the touching pairs at
+# step 0 are the file's contacts (info). (Its forces are bench's standard material's, so the
+# pressure is not the file's.)
+if "$granjam" bench --dim 2 --packing "$cache/s.h5" --steps 50 --threads 1 --quiet --json >"$out" 2>"$err" &&
+  "$granjam" info "$cache/s.h5" --json >"$cache/s.info.json" 2>>"$err" &&
+  "$python" -c '
+import json, sys
+b = json.load(open(sys.argv[1]))["runs"][0]
+i = json.load(open(sys.argv[2]))
+assert b["n"] == 300 and b["dim"] == 2, b
+assert b["contacts_start"] == i["contacts"] and b["pressure_start"] > 0, (b, i["contacts"])
+' "$out" "$cache/s.info.json" 2>>"$err"; then
+  passed=$((passed + 1))
+else
+  fail "bench --packing on a packing file: $(cat "$err") $(head -c 300 "$out")"
+fi
+expect_error 2 "is a 2D packing file" bench --dim 3 --packing "$cache/s.h5" --steps 10
 # info: the contact network of a packing file, as JSON (2D, mu = 0.3 from the file) and as text.
 if "$granjam" simulate --dim 2 --n 300 --steps 3000 --phi-init 0.4 --phi-final 0.8 --quiet -o "$cache/d2.h5" >/dev/null 2>"$err" &&
   "$granjam" info "$cache/d2.h5" --json >"$out" 2>>"$err" &&
@@ -258,7 +275,7 @@ expect_error 2 "noise.data" export "$work/noise.data" -o "$work/x.xyz" --format 
 if LC_ALL=C grep -q -P '[^\x20-\x7e]' "$err"; then fail "export of a binary file printed non-printable bytes"; else passed=$((passed + 1)); fi
 expect_error 2 "is a directory" export "$work" -o "$work/x.xyz" --format xyz
 printf '\x89HDF\r\n\x1a\n' >"$work/fake.h5data"
-expect_error 2 "is an HDF5 file, not a LAMMPS data file" bench --dim 3 --packing "$work/fake.h5data" --steps 10
+expect_error 2 "fake.h5data" bench --dim 3 --packing "$work/fake.h5data" --steps 10  # an HDF5 signature, no packing
 rm -rf "${work:?}"/*
 
 # pack: a run killed with SIGKILL after a checkpoint, resumed (on another thread count), writes

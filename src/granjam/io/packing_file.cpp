@@ -1,5 +1,7 @@
 #include "granjam/io/packing_file.hpp"
 
+#include <fstream>
+
 #include "granjam/io/atomic_file.hpp"
 #include "granjam/io/checksum.hpp"
 
@@ -760,6 +762,13 @@ Packing<D> read_packing(const std::string& path) {
 }
 
 int packing_dimension(const std::string& path) { return Reader(path).dimension(); }
+
+bool is_hdf5_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char signature[8] = {};
+  in.read(signature, 8);
+  return in && std::string(signature, 8) == std::string("\x89HDF\r\n\x1a\n", 8);
+}
 
 template std::string packing_checksum<2>(const Packing<2>&);
 template std::string packing_checksum<3>(const Packing<3>&);

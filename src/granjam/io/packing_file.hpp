@@ -117,6 +117,9 @@ Packing<D> read_packing(const std::string& path);
 
 /// The dim attribute of a packing file (2 or 3); throws InputError like read_packing.
 int packing_dimension(const std::string& path);
+/// Whether `path` starts with the HDF5 signature (a packing file, or another HDF5 file that
+/// read_packing will name), as opposed to a text format such as a LAMMPS data file.
+bool is_hdf5_file(const std::string& path);
 
 extern template std::string packing_checksum<2>(const Packing<2>&);
 extern template std::string packing_checksum<3>(const Packing<3>&);
