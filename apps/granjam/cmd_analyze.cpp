@@ -97,8 +97,10 @@ void validate(const AnalyzeOptions& o) {
   // The output directory: an existing directory, or a new one in an existing writable directory
   // (like mkdir, not mkdir -p: a mistyped path is an error, not a new tree).
   std::error_code ec;
-  if (!fs::exists(o.out, ec)) require_writable_output("--out", o.out);  // its parent must exist (mkdir, not mkdir -p)
-  require_creatable_directory("--out", o.out);
+  if (fs::exists(o.out, ec))
+    require_creatable_directory("--out", o.out);  // a directory that takes files
+  else
+    require_writable_output("--out", o.out);  // its parent must exist (mkdir, not mkdir -p)
   for (const std::string& path : o.inputs)
     if (!fs::is_regular_file(path, ec)) throw InputError(path, fmt::format("packing file '{}' does not exist", path));
 }

@@ -85,19 +85,20 @@ template <int D>
 io::LammpsData<D> standard_packing(const BenchOptions& o, std::string& source) {
   if (o.packing) {
     source = *o.packing;
-    if (io::is_hdf5_file(*o.packing)) {  // a granjam packing file: its grains, velocities and box
+    const bool hdf5 = io::is_hdf5_file(*o.packing);
+    if (hdf5)
       if (const int dim = io::packing_dimension(*o.packing); dim != D)
         throw InputError("--packing", fmt::format("'{}' is a {}D packing file (got --dim {})", *o.packing, dim, D));
-      io::Packing<D> p = io::read_packing<D>(*o.packing);
+    try {
+      if (!hdf5) return io::read_lammps_data<D>(*o.packing);
+      io::Packing<D> p = io::read_packing<D>(*o.packing);  // a granjam packing file: its grains and box
       io::LammpsData<D> data;
       data.box = p.box;
       data.particles = std::move(p.particles);
       return data;
-    }
-    try {
-      return io::read_lammps_data<D>(*o.packing);
     } catch (const InputError& e) {  // the reader names the file; the user gave it as --packing
-      throw InputError("--packing", fmt::format("'{}' (a {}D LAMMPS data file expected): {}", *o.packing, D, e.what()));
+      throw InputError("--packing", fmt::format("'{}' (a {}D {} expected): {}", *o.packing, D,
+                                                hdf5 ? "packing file" : "LAMMPS data file", e.what()));
     }
   }
   const auto dir = cache_directory(o);
@@ -216,7 +217,7 @@ void register_bench(CLI::App& app) {
     validate(bench_engine_settings(*o));
     std::error_code ec;
     if (o->packing && !std::filesystem::is_regular_file(*o->packing, ec))
-      throw InputError("--packing", fmt::format("'{}' is not a file (a LAMMPS data file)", *o->packing));
+      throw InputError("--packing", fmt::format("'{}' is not a file (a LAMMPS data file or a packing file)", *o->packing));
     if (!o->packing) {
       const int widest = *std::max_element(o->dims.begin(), o->dims.end());
       require_grain_count("--n", static_cast<double>(o->n) * std::pow(static_cast<double>(o->tile), widest));

@@ -41,8 +41,6 @@ void run(const ReproduceOptions& o) {
   if (o.jobs && *o.jobs < 1) throw InputError("--jobs", fmt::format("must be at least 1 (got {})", *o.jobs));
   if (o.threads < 1) throw InputError("--threads", fmt::format("must be at least 1 (got {})", o.threads));
   std::error_code ec;
-  if (fs::exists(o.out, ec) && !fs::is_directory(o.out, ec))
-    throw InputError("--out", fmt::format("'{}' exists and is not a directory", o.out));
   require_creatable_directory("--out", o.out);
   const fs::path main_py = fs::path(o.scripts) / "reproduce" / "main.py";
   if (!fs::is_regular_file(main_py, ec))

@@ -57,13 +57,7 @@ void run(const SimulateOptions& o) {
   if (o.steps < 1) throw InputError("--steps", "must be at least 1");
   if (o.n < 2) throw InputError("--n", fmt::format("must be at least 2 (got {})", o.n));
   require_grain_count("--n", static_cast<double>(o.n));
-  if (o.time_step) {
-    // The Rayleigh time bounds any DEM step (the advisor takes a fifth of it), as in granjam pack.
-    const double t_r = rayleigh_time(material, o.radius);
-    if (!(*o.time_step <= t_r))
-      throw InputError("--time-step", fmt::format("{:.4g} s exceeds the Rayleigh time of the grains ({:.4g} s)",
-                                                  *o.time_step, t_r));
-  }
+  if (o.time_step) require_step_within_rayleigh_time("--time-step", *o.time_step, material, o.radius);
   const auto n = static_cast<std::size_t>(o.n);
   GasState<D> gas = random_gas<D>(n, o.radius, material.density, o.phi_init, o.seed);
   std::mt19937_64 rng(o.seed ^ 0x9E3779B97F4A7C15ull);

@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
+#include "granjam/util/errors.hpp"
+
 namespace granjam {
 
 double rayleigh_time(const Material& m, double radius) {
@@ -28,6 +32,15 @@ TimeStepAdvice advise_time_step(const Material& m, double radius, double max_app
   a.time_step = std::min({kRayleighFraction * a.rayleigh_time, a.collision_time / kStepsPerCollision,
                           a.oscillation_time / kStepsPerCollision});
   return a;
+}
+
+void require_step_within_rayleigh_time(const std::string& option, double time_step, const Material& m,
+                                       double smallest_radius) {
+  const double t_r = rayleigh_time(m, smallest_radius);
+  if (!(time_step <= t_r))
+    throw InputError(option, fmt::format("{:.4g} s exceeds the Rayleigh time of the smallest grain ({:.4g} s); "
+                                         "the advisor uses {:.4g} s or less",
+                                         time_step, t_r, kRayleighFraction * t_r));
 }
 
 }  // namespace granjam

@@ -7,6 +7,8 @@
 // oscillation, and a fifth of the Rayleigh time.
 #pragma once
 
+#include <string>
+
 #include "granjam/material/material.hpp"
 
 namespace granjam {
@@ -28,6 +30,12 @@ inline constexpr double kStepsPerCollision = 50.0;
 /// Verlet is stable for omega dt < 2, i.e. dt < (2 / pi) t_k, and at dt = t_k / 10
 /// (omega dt = 0.31) its energy error stays near (omega dt)^2 / 4 = 2.5 %.
 inline constexpr double kMinStepsPerOscillation = 10.0;
+
+/// A fixed time step given by the user (granjam pack and simulate --time-step) must not exceed
+/// the Rayleigh time of the smallest grain, which bounds any DEM step (the advisor takes
+/// kRayleighFraction of it). Throws InputError(option) naming both.
+void require_step_within_rayleigh_time(const std::string& option, double time_step, const Material& m,
+                                       double smallest_radius);
 
 /// For equal grains of `radius` (the smallest radius of a polydisperse set), the largest relative
 /// approach speed expected and the largest overlap present.

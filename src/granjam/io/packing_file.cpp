@@ -4,6 +4,7 @@
 
 #include "granjam/io/atomic_file.hpp"
 #include "granjam/io/checksum.hpp"
+#include "granjam/io/text_tokens.hpp"
 
 #include <hdf5.h>
 
@@ -765,9 +766,9 @@ int packing_dimension(const std::string& path) { return Reader(path).dimension()
 
 bool is_hdf5_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  char signature[8] = {};
-  in.read(signature, 8);
-  return in && std::string(signature, 8) == std::string("\x89HDF\r\n\x1a\n", 8);
+  char head[8] = {};
+  in.read(head, 8);
+  return in && binary_format_of(std::string_view(head, 8)) == "HDF5";
 }
 
 template std::string packing_checksum<2>(const Packing<2>&);

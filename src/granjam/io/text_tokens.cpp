@@ -1,5 +1,6 @@
 #include "granjam/io/text_tokens.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -59,8 +60,11 @@ std::string printable_excerpt(std::string_view s, std::size_t max_chars) {
 
 std::optional<std::string> binary_format_of(std::string_view first_bytes) {
   // The HDF5 superblock signature "\x89HDF\r\n\x1a\n", at offset 0 of every file h5py and granjam
-  // write; its first five bytes are the whole first line that getline returns.
-  if (first_bytes.substr(0, 5) == std::string_view("\x89HDF\r", 5)) return "HDF5";
+  // write: its first five bytes are the whole first line that getline returns to a text reader,
+  // the eight of them what io::is_hdf5_file reads.
+  constexpr std::string_view kSignature("\x89HDF\r\n\x1a\n", 8);
+  const std::size_t n = std::min<std::size_t>(first_bytes.size(), kSignature.size());
+  if (n >= 5 && first_bytes.substr(0, n) == kSignature.substr(0, n)) return "HDF5";
   return std::nullopt;
 }
 

@@ -36,6 +36,17 @@ void require_radius(const std::string& parameter, double value) {
   require_in_range(parameter, value, kMinRadius, kMaxRadius, "m");
 }
 
+/// A modulus [Pa] or a density [kg/m^3]: positive, and within the SI range of validate.hpp.
+void require_modulus(const std::string& parameter, double value) {
+  require_positive(parameter, value);
+  require_in_range(parameter, value, kMinModulus, kMaxModulus, "Pa");
+}
+
+void require_density(const std::string& parameter, double value) {
+  require_positive(parameter, value);
+  require_in_range(parameter, value, kMinDensity, kMaxDensity, "kg/m^3");
+}
+
 void require_grain_count(const std::string& parameter, double n) {
   constexpr double kMaxIndex = 2147483647.0;  // grain indices are int
   if (!(n <= kMaxIndex)) throw InputError(parameter, fmt::format("{:.0f} grains: at most {:.0f} (32-bit grain indices)", n, kMaxIndex));
@@ -63,11 +74,9 @@ void require_restitution(const std::string& parameter, double value) {
 
 void validate_material(const Material& m, const std::string& youngs_name, const std::string& poisson_name,
                        const std::string& density_name) {
-  require_positive(youngs_name, m.youngs_modulus);
-  require_in_range(youngs_name, m.youngs_modulus, kMinModulus, kMaxModulus, "Pa");
+  require_modulus(youngs_name, m.youngs_modulus);
   require_poisson_ratio(poisson_name, m.poisson_ratio);
-  require_positive(density_name, m.density);
-  require_in_range(density_name, m.density, kMinDensity, kMaxDensity, "kg/m^3");
+  require_density(density_name, m.density);
 }
 
 Material material_from_options(const std::optional<double>& youngs_modulus, const std::optional<double>& shear_modulus,
@@ -75,16 +84,13 @@ Material material_from_options(const std::optional<double>& youngs_modulus, cons
   if (youngs_modulus && shear_modulus)
     throw InputError("--shear-modulus", "give either --youngs-modulus or --shear-modulus, not both");
   require_poisson_ratio("--poisson", poisson_ratio);
-  require_positive("--density", density);
-  require_in_range("--density", density, kMinDensity, kMaxDensity, "kg/m^3");
+  require_density("--density", density);
   if (youngs_modulus) {
-    require_positive("--youngs-modulus", *youngs_modulus);
-    require_in_range("--youngs-modulus", *youngs_modulus, kMinModulus, kMaxModulus, "Pa");
+    require_modulus("--youngs-modulus", *youngs_modulus);
     return Material{*youngs_modulus, poisson_ratio, density};
   }
   const double g = shear_modulus.value_or(29e9);
-  require_positive("--shear-modulus", g);
-  require_in_range("--shear-modulus", g, kMinModulus, kMaxModulus, "Pa");
+  require_modulus("--shear-modulus", g);
   return Material::from_shear_modulus(g, poisson_ratio, density);
 }
 

@@ -19,9 +19,11 @@ void require_in_range(const std::string& parameter, double value, double lo, dou
 /// Grain radii, in metres: [1e-12, 1e6]. A radius of 1e300 made the gas's box infinite (a crash).
 inline constexpr double kMinRadius = 1e-12, kMaxRadius = 1e6;
 void require_radius(const std::string& parameter, double value);
-/// Moduli in Pa, [1e-6, 1e15]; densities in kg/m^3, [1e-6, 1e9]: the Rayleigh time
-/// R sqrt(rho / G) then lies between 1e-23 s and 1e13 s for any radius above.
+/// Moduli in Pa, [1e-6, 1e15]; densities in kg/m^3, [1e-6, 1e9]: R sqrt(rho / G), the scale of
+/// the Rayleigh time, then lies between 3e-23 s and 3e13 s for any radius above.
 inline constexpr double kMinModulus = 1e-6, kMaxModulus = 1e15, kMinDensity = 1e-6, kMaxDensity = 1e9;
+void require_modulus(const std::string& parameter, double value);
+void require_density(const std::string& parameter, double value);
 /// mu in [0, inf]; +inf is allowed (contacts never slide), NaN is not.
 void require_friction(const std::string& parameter, double value);
 /// e in (0, 1].

@@ -73,14 +73,8 @@ PackProtocolSettings validated_pack_settings(const PackOptions& o) {
   s.gas_origin = fmt::format("--n {} --seed {} --phi-init {:.17g} --radius {:.17g} --size-ratio {:.17g} --polydispersity {:.17g}",
                              o.n, o.seed, phi, o.sizes.radius, o.sizes.size_ratio, o.sizes.polydispersity);
   s.validate();
-  if (o.time_step) {
-    // The Rayleigh time of the smallest grain bounds any DEM step; the advisor takes a fifth of it.
-    const double t_r = rayleigh_time(m, o.sizes.radius * (1.0 - o.sizes.polydispersity));
-    if (!(*o.time_step <= t_r))
-      throw InputError("--time-step", fmt::format("{:.4g} s exceeds the Rayleigh time of the smallest grain ({:.4g} s); "
-                                                  "the advisor uses {:.4g} s or less",
-                                                  *o.time_step, t_r, kRayleighFraction * t_r));
-  }
+  if (o.time_step)
+    require_step_within_rayleigh_time("--time-step", *o.time_step, m, o.sizes.radius * (1.0 - o.sizes.polydispersity));
 
   // The box must stay wider than two neighbour cutoffs (2.2 R_max each) up to the densest state.
   const double r_max = o.sizes.radius * std::max(o.sizes.size_ratio, 1.0 + o.sizes.polydispersity);
