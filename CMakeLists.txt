@@ -108,6 +108,7 @@ set_target_properties(granjam_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_executable(granjam
   apps/granjam/main.cpp
   apps/granjam/cli_common.cpp
+  apps/granjam/openmp_spin.cpp
   apps/granjam/cmd_impact.cpp
   apps/granjam/cmd_simulate.cpp
   apps/granjam/cmd_bench.cpp

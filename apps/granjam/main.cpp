@@ -4,9 +4,11 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
+#include "openmp_spin.hpp"
 #include "granjam/util/errors.hpp"
 
 int main(int argc, char** argv) {
+  granjam::cli::adopt_throttled_openmp_spin(argv);
   CLI::App app{"granjam " GRANJAM_VERSION ": jammed packings of frictional grains (DEM, Hertz-Mindlin-Coulomb)"};
   app.set_version_flag("--version", GRANJAM_VERSION);
   app.require_subcommand(1);
