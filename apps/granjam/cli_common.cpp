@@ -54,7 +54,7 @@ CLI::Option* add_friction_option(CLI::App& app, double& mu, const std::string& d
 }
 
 void add_threads_option(CLI::App& app, std::optional<int>& threads) {
-  app.add_option("--threads", threads, "OpenMP threads (default: all cores); results do not depend on it");
+  app.add_option("--threads", threads, "OpenMP threads (default: all cores; where other jobs hold cores, fewer run faster: docs/benchmarks.md); results do not depend on it");
 }
 
 void apply_threads(const std::optional<int>& threads) {
