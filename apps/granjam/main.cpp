@@ -8,7 +8,7 @@
 #include "granjam/util/errors.hpp"
 
 int main(int argc, char** argv) {
-  granjam::cli::adopt_throttled_openmp_spin(argv);
+  granjam::cli::adopt_shared_machine_openmp_spin(argv);
   CLI::App app{"granjam " GRANJAM_VERSION ": jammed packings of frictional grains (DEM, Hertz-Mindlin-Coulomb)"};
   app.set_version_flag("--version", GRANJAM_VERSION);
   app.require_subcommand(1);

@@ -3,17 +3,17 @@
 
 namespace granjam::cli {
 
-/// The spin count granjam gives GNU libgomp when the user sets neither GOMP_SPINCOUNT nor
-/// OMP_WAIT_POLICY: libgomp's own count for a team larger than the machine's CPUs.
-inline constexpr const char* kThrottledSpinCount = "1000";
-
-/// libgomp spins 300,000 times at each barrier before it sleeps. When another process holds a
-/// core, the thread a barrier waits for is descheduled and its partners spin through their time
-/// slices: two threads then ran 14 times slower than one (docs/benchmarks.md). libgomp reads its
-/// environment before main, so when neither variable is set this sets GOMP_SPINCOUNT to
-/// kThrottledSpinCount and executes the same program again (/proc/self/exe, same arguments);
-/// the second start finds the variable set and returns. Returns (does nothing) when either
-/// variable is already set, when the OpenMP runtime is not libgomp, or when the exec fails.
-void adopt_throttled_openmp_spin(char** argv);
+/// GNU libgomp reads its environment in a constructor, before main (libgomp/env.c,
+/// initialize_env). With no wait policy set it spins 300,000 times at a barrier before a waiting
+/// thread sleeps (about 3 ms by its own estimate), and shortens that (to 100) only for a team with
+/// more threads than the process may use CPUs. Another job on the same cores is invisible to it:
+/// the thread a barrier waits for is descheduled, its partner spins through its time slices, and
+/// two threads ran 10 to 30 times slower than one (docs/benchmarks.md).
+///
+/// So when the user has set none of GOMP_SPINCOUNT, OMP_WAIT_POLICY and their _ALL forms, this
+/// sets GOMP_SPINCOUNT=1000 and executes the same program again (/proc/self/exe, same argv); the
+/// second start finds the variable set and returns at once. It returns without doing anything
+/// when a variable is set, when the runtime is not libgomp, or when the exec fails (no /proc).
+void adopt_shared_machine_openmp_spin(char** argv);
 
 }  // namespace granjam::cli
