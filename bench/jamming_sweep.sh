@@ -10,7 +10,8 @@
 #
 # Long: a 3D N = 10,000 packing at the default inertial number takes tens of minutes on 2 cores.
 # Packings stay in OUT (default ./jamming_sweep) and a finished one is not rerun, so the sweep can
-# be interrupted and started again; a killed pack resumes from its checkpoint.
+# be interrupted and started again; a killed pack resumes from its checkpoint. Each pack's progress
+# lines (rung, stage, p, phi, z_all, KE/U, step, ETA) go to OUT/TAG.log: `tail -n 1 OUT/TAG.log`.
 set -euo pipefail
 n=${1:-10000}
 mus=${2:-"0 0.001 0.01 0.03 0.1 0.3 1 10 inf"}
@@ -31,8 +32,12 @@ for phi in $phis; do
     resume=()
     [ -e "$out/$tag.h5.checkpoint" ] && resume=(--resume)
     echo "jamming_sweep: $tag" >&2
-    "$granjam" pack --dim "$dim" --n "$n" --mu "$mu" --phi-init "$phi" --jamming --quiet --json \
-      -o "$out/$tag.h5" "${resume[@]}" "$@" >"$out/$tag.json.tmp"
+    if ! "$granjam" pack --dim "$dim" --n "$n" --mu "$mu" --phi-init "$phi" --jamming --json \
+      -o "$out/$tag.h5" "${resume[@]}" "$@" >"$out/$tag.json.tmp" 2>>"$out/$tag.log"; then
+      echo "jamming_sweep: $tag failed; the end of $out/$tag.log:" >&2
+      tail -n 3 "$out/$tag.log" >&2
+      exit 1
+    fi
     "$granjam" info "$out/$tag.h5" --json >"$out/$tag.info.json"
     mv "$out/$tag.json.tmp" "$out/$tag.json"
   done
