@@ -100,7 +100,7 @@ std::vector<std::array<std::uint32_t, 2>> shell_neighbours(const ContactNetwork<
     if (dot(r, r) < reach * reach) pairs.push_back({std::min(i, j), std::max(i, j)});
   };
   const double cutoff = 2.0 * r_max * (1.0 + shell);
-  if (net.box.min_length() > 2.0 * cutoff) {
+  if (VerletList<D>::box_admits(net.box, cutoff)) {
     VerletList<D> list;  // every pair closer than 2 R_max (1 + shell), from its cell list
     list.build(net.position, net.radius, net.box, cutoff - 2.0 * r_max);
     for (std::size_t s = 0; s < list.pair_count(); ++s)

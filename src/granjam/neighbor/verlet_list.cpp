@@ -103,7 +103,7 @@ void VerletList<D>::build(const std::vector<Vec<D>>& position, const std::vector
   const double r_max = radius.empty() ? 0.0 : *std::max_element(radius.begin(), radius.end());
   contact_range_ = 2.0 * r_max;
   cutoff_ = contact_range_ + skin;
-  if (box.min_length() <= 2.0 * cutoff_)
+  if (!box_admits(box, cutoff_))
     throw InputError("box", fmt::format("box length {} must exceed twice the neighbour cutoff {} (2 R_max + skin); "
                                         "use more grains or a smaller skin",
                                         box.min_length(), cutoff_));

@@ -19,6 +19,10 @@ class BinaryReader;
 template <int D>
 class VerletList {
  public:
+  /// Whether a box can hold a list of this cutoff: every box length above twice the cutoff, so
+  /// that each pair in range has one image in range (build() refuses other boxes).
+  static bool box_admits(const PeriodicBox<D>& box, double cutoff) { return box.min_length() > 2.0 * cutoff; }
+
   /// Builds the list of all pairs with minimum-image distance below 2 R_max + skin.
   void build(const std::vector<Vec<D>>& position, const std::vector<double>& radius, const PeriodicBox<D>& box,
              double skin);
