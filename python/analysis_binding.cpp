@@ -165,7 +165,7 @@ py::dict fits_dict(const analysis::ForceFits& f, const std::vector<double>& tole
   py::dict d;
   d["kappa"] = estimate_dict(f.kappa);
   d["ratio_slope_small"] = estimate_dict(f.small_ratio_slope);
-  d["ratio_slope_small_range"] = py::make_tuple(0.0, f.small_ratio_range_max);
+  d["ratio_slope_small_range"] = py::make_tuple(f.small_ratio_range_min, f.small_ratio_range_max);
   d["ratio_slope_large"] = estimate_dict(f.large_ratio_slope);
   d["ratio_slope_large_range"] = py::make_tuple(f.large_ratio_range_min, f.large_ratio_range_max);
   d["sliding_peak"] = estimate_dict(f.sliding_peak);

@@ -211,7 +211,7 @@ void define_theory(py::module_& t) {
         return map("u", u, [&](double v) { return theory::ratio_density(dim, k, v); });
       },
       py::arg("u"), py::kw_only(), py::arg("dim") = 3, py::arg("kappa") = py::none(),
-      "P_inf(u), the force-ratio density at mu = inf (the paper's Fig. 2 caption).");
+      "P_inf(u), the force-ratio density at mu = inf (the paper's Fig. 1 caption).");
   t.def(
       "sliding_fraction",
       [](py::object mu, int dim, std::optional<double> kappa) {

@@ -148,6 +148,8 @@ nlohmann::json friction_json(double mu) {
 
 void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << '\n'; }
 
+std::string tolerance_key(double eps_s) { return fmt::format("{:g}", eps_s); }
+
 std::vector<double> parse_sliding_tolerances(const std::optional<std::string>& given) {
   if (!given) return analysis::kDefaultSlidingTolerances;
   const std::string& text = *given;
@@ -158,6 +160,11 @@ std::vector<double> parse_sliding_tolerances(const std::optional<std::string>& g
     const double value = parse_number(item).value_or(NAN);
     if (!(value >= 0.0 && value < 1.0))
       throw InputError("--sliding-tolerance", fmt::format("each entry must be a number in [0, 1) (got '{}')", item));
+    for (double earlier : list)
+      if (tolerance_key(earlier) == tolerance_key(value))
+        throw InputError("--sliding-tolerance", fmt::format("entries '{}' and '{}' give the same key '{}' (six significant "
+                                                            "digits); give each tolerance once",
+                                                            tolerance_key(earlier), item, tolerance_key(value)));
     list.push_back(value);
   }
   if (list.empty() || text.back() == ',')  // getline drops a trailing empty entry

@@ -58,8 +58,13 @@ void with_dimension(int dim, F&& f) {
     throw InputError("--dim", "must be 2 or 3 (got " + std::to_string(dim) + ")");
 }
 
+/// The JSON key of a sliding tolerance eps_s, six significant digits ("0.001", "1e-06"): the form
+/// the Python tools look up (f"{eps:g}").
+std::string tolerance_key(double eps_s);
+
 /// --sliding-tolerance: a comma-separated list of eps_s in [0, 1) (unset: the analysis defaults,
-/// analysis::kDefaultSlidingTolerances). Throws InputError("--sliding-tolerance").
+/// analysis::kDefaultSlidingTolerances), no two with the same tolerance_key. Throws
+/// InputError("--sliding-tolerance").
 std::vector<double> parse_sliding_tolerances(const std::optional<std::string>& given);
 
 /// The friction of a packing file, its float64 root attribute `mu` (>= 0 or inf). Throws

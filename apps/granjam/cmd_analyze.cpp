@@ -78,7 +78,10 @@ nlohmann::json estimate_json(const analysis::Estimate& e) {
   return {{"value", number_json(e.value)}, {"error", number_json(e.error)}};
 }
 
-std::string group_name(double mu) { return std::isinf(mu) ? "mu_inf" : fmt::format("mu_{:g}", mu); }
+// The shortest form that reads back as the same double ("mu_0.3", "mu_0.001"): groups are keyed by
+// the exact mu, and six digits ({:g}) gave 0.3 and 0.3000001 one folder, the second group's tables
+// overwriting the first's.
+std::string group_name(double mu) { return std::isinf(mu) ? "mu_inf" : fmt::format("mu_{}", mu); }
 
 void validate(const AnalyzeOptions& o) {
   if (o.inputs.empty()) throw InputError("packings", "give at least one packing file");
@@ -235,10 +238,10 @@ void write_group_tables(const fs::path& dir, int dim, const GroupResult& g, doub
 
 nlohmann::json fits_json(const analysis::ForceFits& f, const std::vector<double>& tolerances) {
   nlohmann::json sliding = nlohmann::json::object();
-  for (std::size_t k = 0; k < tolerances.size(); ++k) sliding[fmt::format("{:g}", tolerances[k])] = estimate_json(f.sliding_fraction[k]);
+  for (std::size_t k = 0; k < tolerances.size(); ++k) sliding[tolerance_key(tolerances[k])] = estimate_json(f.sliding_fraction[k]);
   return {{"kappa", estimate_json(f.kappa)},
           {"ratio_slope_small", estimate_json(f.small_ratio_slope)},
-          {"ratio_slope_small_range", {number_json(0.0), number_json(f.small_ratio_range_max)}},
+          {"ratio_slope_small_range", {number_json(f.small_ratio_range_min), number_json(f.small_ratio_range_max)}},
           {"ratio_slope_large", estimate_json(f.large_ratio_slope)},
           {"ratio_slope_large_range", {number_json(f.large_ratio_range_min), number_json(f.large_ratio_range_max)}},
           {"sliding_peak", estimate_json(f.sliding_peak)},

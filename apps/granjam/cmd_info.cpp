@@ -84,8 +84,6 @@ std::string tensor_text(const Tensor<D>& t) {
   return s;
 }
 
-std::string tolerance_key(double eps_s) { return fmt::format("{:g}", eps_s); }
-
 /// The one-line message of a failed --verify, naming the file.
 std::string checksum_failure(const std::string& path, const io::ChecksumCheck& check) {
   if (!check.stored)

@@ -55,8 +55,10 @@ def _references(analysis, z0_theory, zinf_theory, mode, ctx, label):
     if mode != "measured":
         return z0_theory, zinf_theory
     g0, ginf = analysis.group(0.0), analysis.group(math.inf)
-    z0 = g0.z if g0 is not None and g0.z is not None else None
-    zinf = ginf.z if ginf is not None and ginf.z is not None else None
+    # The same quantity as the plotted points (z_c where the packings give one, else z): a
+    # reference of the other kind would subtract a finite-pressure z from a z_c.
+    z0 = g0.z_plot if g0 is not None and g0.z_plot is not None else None
+    zinf = ginf.z_plot if ginf is not None and ginf.z_plot is not None else None
     if z0 is None:
         ctx.note(NAME, f"inset: series {label} has no mu = 0 group; z^0 = {z0_theory:g} of the theory used")
     if zinf is None:
@@ -93,7 +95,7 @@ def make(ctx):
     ax.set_xscale("log")
     # The theory's z_c(mu) (solid red in the paper, dashed here like every theory curve).
     ax.plot(table["mu"], table["z"], **fc.THEORY_STYLE,
-            label=rf"theory, Eq. (7), $\kappa_\infty = {kappa:.3g}$")
+            label=rf"theory, Eq. ({7 if dim == 3 else 8}), $\kappa_\infty = {kappa:.3g}$")
     for x, z in ((x_zero, z0_th), (x_inf, zinf_th)):
         ax.plot([x / 1.8, x * 1.8], [z, z], **fc.THEORY_STYLE)
     for x in (xlo, xhi):
@@ -158,7 +160,7 @@ def _inset(ax, ctx, series, table, dim, kappa, z0_th, zinf_th, xlo, xhi):
                 if not y > 0:
                     ctx.note(NAME, f"inset: series {label}, {g.name}: {what} = {y:.3g} <= 0, left out of the log plot")
                     continue
-                e = g.z_error or 0.0
+                e = g.z_plot_error or 0.0
                 ins.errorbar([g.mu], [y], yerr=[[min(e, 0.999 * y)], [e]], linestyle="none", marker=marker,
                              color=color, markersize=3, markerfacecolor=color if filled else "none", elinewidth=0.6)
                 ys.append(y)

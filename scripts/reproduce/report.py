@@ -58,46 +58,61 @@ def jamming_points(summary):
     return dict(sorted(points.items()))
 
 
+def log_log_slope(x, y):
+    """Least-squares slope of log y against log x, and its standard error (None below 3 points)."""
+    lx, ly = np.log(x), np.log(y)
+    A = np.vstack([lx, np.ones_like(lx)]).T
+    coef, *_ = np.linalg.lstsq(A, ly, rcond=None)
+    resid = ly - A @ coef
+    dof = max(len(lx) - 2, 1)
+    cov = np.linalg.inv(A.T @ A) * float(resid @ resid) / dof
+    return float(coef[0]), (float(math.sqrt(cov[0, 0])) if len(lx) > 2 else None)
+
+
 def power_law_exponent(x, y, yerr):
-    """Least-squares slope of log y against log x with its standard error; needs 3 points with y
+    """Slope of log y against log x with its standard error, and the x it used; needs 3 points with y
     above twice its error."""
     # A point counts only with an error (2 or more seeds) and a difference above twice that error.
     keep = [(a, b, c) for a, b, c in zip(x, y, yerr) if b is not None and c and b > 2 * c and b > 0]
     if len(keep) < 3:
-        return None, None, f"{len(keep)} values of mu with z - z_limit above twice its error (3 needed)"
-    lx = np.log([k[0] for k in keep])
-    ly = np.log([k[1] for k in keep])
-    A = np.vstack([lx, np.ones_like(lx)]).T
-    coef, res, *_ = np.linalg.lstsq(A, ly, rcond=None)
-    resid = ly - A @ coef
-    dof = max(len(lx) - 2, 1)
-    cov = np.linalg.inv(A.T @ A) * float(resid @ resid) / dof
-    return float(coef[0]), float(math.sqrt(cov[0, 0])), None
+        return None, None, f"{len(keep)} values of mu with z - z_limit above twice its error (3 needed)", []
+    used = [k[0] for k in keep]
+    slope, error = log_log_slope(used, [k[1] for k in keep])
+    return slope, error, None, used
+
+
+def theory_slope(granjam, dim, kappa, mus, end):
+    """The theory's own log-log slope of |z(mu) - z(end)| over the same mu as a measured exponent: at
+    finite mu it differs from the asymptotic 2/3 (1 in 2D) and 2 (in 3D 0.616 over mu = 0.001..0.1)."""
+    if len(mus) < 2:
+        return None
+    z_end = theory(granjam, dim, kappa, end)["z"]
+    return log_log_slope(mus, [abs(theory(granjam, dim, kappa, mu)["z"] - z_end) for mu in mus])[0]
 
 
 def exponents(points, dim):
     """alpha from z0 - z_c(mu) at mu <= 0.1 and beta from z_c(mu) - z_inf at 1 <= mu < inf, with the
-    measured end points z_c(0) and z_c(inf)."""
+    measured end points z_c(0) and z_c(inf); each with the mu values it used."""
     out = {}
     # Only mu values whose z_c exists (a failed or undetermined extrapolation is left out).
     points = {mu: p for mu, p in points.items() if p["z_c"][0] is not None}
     z0 = points.get(0.0, {}).get("z_c", (None, None))
     zi = points.get(math.inf, {}).get("z_c", (None, None))
     if z0[0] is None:
-        out["alpha"] = (None, None, "no mu = 0 packings")
+        out["alpha"] = (None, None, "no mu = 0 packings", [])
     else:
         xs = [mu for mu in points if 0 < mu <= 0.1]
         out["alpha"] = power_law_exponent(xs, [z0[0] - points[m]["z_c"][0] for m in xs],
                                           [math.hypot(points[m]["z_c"][1], z0[1]) if points[m]["z_c"][1] and z0[1] else None
                                            for m in xs])
     if zi[0] is None:
-        out["beta"] = (None, None, "no mu = inf packings")
+        out["beta"] = (None, None, "no mu = inf packings", [])
     else:
         xs = [mu for mu in points if 1 <= mu < math.inf]
         b = power_law_exponent(xs, [points[m]["z_c"][0] - zi[0] for m in xs],
                                [math.hypot(points[m]["z_c"][1], zi[1]) if points[m]["z_c"][1] and zi[1] else None
                                 for m in xs])
-        out["beta"] = (-b[0] if b[0] is not None else None, b[1], b[2])
+        out["beta"] = (-b[0] if b[0] is not None else None, b[1], b[2], b[3])
     return out
 
 
@@ -197,10 +212,14 @@ def write_report(path, title, source_lines, failures, analyses, figures, granjam
                          f"{fmt(*est(g['isostatic_margin']))} | {t['isostatic_margin']:.3f} |")
         ex = exponents(points, dim)
         lines.append("")
-        for name in ("alpha", "beta"):
-            v, e, why = ex[name]
+        for name, end, sign in (("alpha", 0.0, 1.0), ("beta", math.inf, -1.0)):
+            v, e, why, used = ex[name]
             measured = fmt(v, e, digits=2) if v is not None else f"not determined: {why}"
-            lines.append(f"- {name}: theory {PAPER[name][dim]:.3g}, measured {measured}"
+            # Beside the asymptotic exponent, the theory's own slope over the mu the fit used.
+            t_slope = theory_slope(granjam, dim, kappa, used, end)
+            window = (f", {sign * t_slope:.3f} over the same mu ({', '.join(f'{m:g}' for m in used)})"
+                      if t_slope is not None else "")
+            lines.append(f"- {name}: theory {PAPER[name][dim]:.3g} (asymptotic){window}, measured {measured}"
                          + (f" (paper's simulations: beta {PAPER['beta_simulation'][dim]})" if name == "beta" else ""))
         lines.append("")
 

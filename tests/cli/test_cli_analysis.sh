@@ -41,6 +41,32 @@ assert [r["mu"] for r in c] == ["0.29999999999999999", "inf"], c
 else
   fail "analyze --json: $(cat "$err") $(head -c 300 "$out")"
 fi
+# Two values of mu that agree to six digits are two groups with two folders: each folder holds its
+# own packing's contacts (with '{:g}' names the second group's tables overwrote the first's).
+cp "$work/p_0.3_1.h5" "$work/close_a.h5"
+cp "$work/p_0.3_2.h5" "$work/close_b.h5"
+if $python -c '
+import h5py, sys
+with h5py.File(sys.argv[1], "r+") as f:
+    f.attrs["mu"] = 0.3000001
+' "$work/close_b.h5" && "$granjam" analyze "$work/close_a.h5" "$work/close_b.h5" --out "$work/an_close" --json >"$out" 2>"$err" &&
+  $python -c '
+import csv, json, os, sys
+j, d = json.load(open(sys.argv[1])), sys.argv[2]
+names = [g["name"] for g in j["groups"]]
+assert names == ["mu_0.3", "mu_0.3000001"], names
+for name, path in zip(names, sys.argv[3:]):
+    g = j["groups"][names.index(name)]
+    assert [p["file"] for p in g["packings"]] == [path], g["packings"]
+    rows = list(csv.DictReader(open(os.path.join(d, name, "normal_force.csv"))))
+    counted = sum(int(float(r["count"])) for r in rows)
+    # the force bins end at f_n = 6 <F_n>: a few backbone contacts of the group may lie beyond
+    assert 0.95 * g["packings"][0]["backbone_contacts"] <= counted <= g["packings"][0]["backbone_contacts"], (name, counted)
+' "$out" "$work/an_close" "$work/close_a.h5" "$work/close_b.h5"; then
+  passed=$((passed + 1))
+else
+  fail "analyze of two close mu: $(cat "$err") $(head -c 300 "$out")"
+fi
 # The same inputs give the same bits.
 "$granjam" analyze "$work"/p_*.h5 --out "$work/an2" >/dev/null 2>&1
 if cmp -s "$work/an/mu_0.3/force_ratio.csv" "$work/an2/mu_0.3/force_ratio.csv" &&
@@ -61,6 +87,7 @@ expect_error 2 "--out" analyze "$work/p_0.3_1.h5" --out /nonexistent/dir/an
 expect_error 2 "--kappa-inf" analyze "$work/p_0.3_1.h5" --out "$work/bad" --kappa-inf 0
 expect_error 2 "--bootstrap" analyze "$work/p_0.3_1.h5" --out "$work/bad" --bootstrap -1
 expect_error 2 "--sliding-tolerance" analyze "$work/p_0.3_1.h5" --out "$work/bad" --sliding-tolerance 1.5
+expect_error 2 "--sliding-tolerance" analyze "$work/p_0.3_1.h5" --out "$work/bad" --sliding-tolerance 0.001,0.0010000001
 expect_error 2 "--angle-bins" analyze "$work/p_0.3_1.h5" --out "$work/bad" --angle-bins 0
 expect_error 2 "--rattler-min-contacts" analyze "$work/p_0.3_1.h5" --out "$work/bad" --rattler-min-contacts 0
 if [ -e "$work/bad" ]; then fail "analyze wrote '$work/bad' on bad input"; else passed=$((passed + 1)); fi

@@ -235,6 +235,33 @@ TEST(ForceStatistics, SlidingFractionPeakAndCollapseDistance) {
   EXPECT_GT(wrong, 4.0 * right);
 }
 
+TEST(ForceStatistics, ContactsAtTheCapSlideAsInTheNetworkCountAtZeroTolerance) {
+  // Springs capped at the Coulomb limit store |F_t| = fl(mu F_n). `granjam info` counts them with
+  // |F_t| >= (1 - eps_s) mu F_n (network_statistics.hpp); the force statistics must count the same
+  // contacts: through u = |F_t|/F_n, 0.9 % of them rounded below mu and were lost at eps_s = 0.
+  const double mu = 0.3;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> force(1e-3, 10.0);
+  std::vector<ForceSample> packings(1);
+  std::size_t rounded_below = 0;
+  for (int c = 0; c < 20000; ++c) {
+    const double Fn = force(rng);
+    packings[0].normal.push_back(Fn);
+    packings[0].tangential.push_back(mu * Fn);
+    rounded_below += (mu * Fn) / Fn < mu ? 1 : 0;
+  }
+  ASSERT_GT(rounded_below, 0u) << "the sample must hold contacts whose ratio rounds below mu";
+  ForceStatisticsSettings s;
+  s.dim = 3;
+  s.mu = mu;
+  s.sliding_tolerances = {0.0};
+  s.bootstrap_resamples = 2;
+  const ForceStatistics st = force_statistics(packings, s);
+  EXPECT_EQ(st.fits.sliding_fraction[0].value, 1.0);
+  for (std::size_t c = 0; c < packings[0].size(); ++c)
+    EXPECT_TRUE(at_coulomb_limit(packings[0].tangential[c], packings[0].normal[c], mu, 0.0));
+}
+
 TEST(Histogram, DensityIntegratesToTheFractionInsideAndBinsLocate) {
   const Bins lin = linear_bins(0.0, 2.0, 4);
   EXPECT_EQ(lin.locate(0.0), 0u);

@@ -214,10 +214,46 @@ TEST(MaxwellCounting, ThreeDimensionalSlidingFractionIdentity) {
   EXPECT_FALSE(p2.phi.has_value());
 }
 
+TEST(MaxwellCounting, SmallSlidingFractionKeepsItsDigitsAtLargeMu) {
+  // As mu -> inf, S, eta and z - z_inf vanish like 1/(kappa mu)^2, and 1 - lambda C_inf and
+  // 1 - (1 - S)/lambda cancel to nothing (S had come out as -2e-16 at kappa mu = 4e9). Oracles
+  // independent of the code's algebra:
+  // - 3D: w = 1 - x solves (1 - w)^3 = 3 c^2 w (Eq. 7 with x = 1 - w), by fixed-point iteration
+  //   from w = 1/(3 c^2) (error O(w^2) relative per step); then S = 2w/(1 + 2w), eta = 3w/(1 + 2w)
+  //   (S = (z - 4)/(z - 3), eta = 1 - x (1 - S)) and the margin (z - 4)(2z - 9)/(3 (z - 3)).
+  // - 2D: 1 - s = 1 - (1 + 1/c^2)^(-1/2) = 1/(2c^2) - 3/(8c^4) + 5/(16c^6) - ..., margin -S.
+  for (double mu : log_grid(1e4, 1e150, 74)) {
+    const double c3 = 3.43 * mu;
+    double w = 1.0 / (3.0 * c3 * c3);
+    for (int k = 0; k < 3; ++k) w = (1.0 - w) * (1.0 - w) * (1.0 - w) / (3.0 * c3 * c3);
+    const MaxwellPrediction p3 = predict_coordination(3, 3.43, mu);
+    EXPECT_NEAR(p3.sliding_fraction / (2.0 * w / (1.0 + 2.0 * w)), 1.0, 1e-13) << mu;
+    EXPECT_NEAR(p3.eta / (3.0 * w / (1.0 + 2.0 * w)), 1.0, 1e-13) << mu;
+    const double margin3 = 2.0 * w * (4.0 * w - 1.0) / (3.0 * (1.0 + 2.0 * w));
+    EXPECT_NEAR(p3.isostatic_margin / margin3, 1.0, 1e-13) << mu;
+    EXPECT_LT(p3.isostatic_margin, 0.0) << mu;
+
+    const double c2 = 3.8 * mu, e = 1.0 / (c2 * c2);
+    const double one_minus_s = e / 2.0 - 3.0 * e * e / 8.0 + 5.0 * e * e * e / 16.0;
+    const MaxwellPrediction p2 = predict_coordination(2, 3.8, mu);
+    EXPECT_NEAR(p2.sliding_fraction / one_minus_s, 1.0, 1e-13) << mu;
+    EXPECT_EQ(p2.eta, p2.sliding_fraction) << mu;
+    EXPECT_NEAR(p2.isostatic_margin / -one_minus_s, 1.0, 1e-13) << mu;
+  }
+  // At mu = inf every one of them is exactly 0.
+  for (int d : {2, 3}) {
+    const MaxwellPrediction p = predict_coordination(d, paper_kappa(d), INFINITY);
+    EXPECT_EQ(p.sliding_fraction, 0.0);
+    EXPECT_EQ(p.eta, 0.0);
+    EXPECT_EQ(p.isostatic_margin, 0.0);
+    EXPECT_EQ(p.z, d + 1.0);
+  }
+}
+
 TEST(MaxwellCounting, EtaAndSlidingFractionFallMonotonically) {
   for (int d : {2, 3}) {
     double s_prev = 2.0, eta_prev = 2.0;
-    for (double mu : log_grid(1e-5, 1e5, 101)) {
+    for (double mu : log_grid(1e-5, 1e12, 171)) {
       const MaxwellPrediction p = predict_coordination(d, paper_kappa(d), mu);
       EXPECT_LT(p.sliding_fraction, s_prev);
       EXPECT_LT(p.eta, eta_prev);

@@ -54,6 +54,7 @@ bool finite_friction(double mu) { return mu > 0.0 && std::isfinite(mu); }
 struct Superposition {
   ForceDistributions d;
   std::vector<double> ratio;  // every contact's u
+  std::vector<double> normal, tangential;  // every contact's F_n and |F_t| [N], for the sliding test
   double kappa_numerator = 0.0, kappa_denominator = 0.0;  // (F9)
 };
 
@@ -71,6 +72,8 @@ Superposition superpose(const std::vector<ForceSample>& packings, const std::vec
       fn.push_back(scale.normal > 0.0 ? Fn / scale.normal : 0.0);
       ft.push_back(scale.tangential > 0.0 ? Ft / scale.tangential : 0.0);
       out.ratio.push_back(Fn > 0.0 ? Ft / Fn : 0.0);
+      out.normal.push_back(Fn);
+      out.tangential.push_back(Ft);
       if (means.normal > 0.0) {
         // (F9) kappa from forces over each packing's own <F_n>, so packings at different
         // pressures weigh alike.
@@ -120,8 +123,9 @@ ForceFits fit(const Superposition& sp, const ForceStatisticsSettings& s) {
   // below the sliding peak.
   if (f.kappa.defined()) {
     const double kappa = f.kappa.value;
+    f.small_ratio_range_min = s.ratio_min;  // the histogram's first edge
     f.small_ratio_range_max = s.small_ratio_max / kappa;
-    const LineFit small = fit_power_law(d.ratio, FitRange{s.ratio_min, f.small_ratio_range_max, s.min_count});
+    const LineFit small = fit_power_law(d.ratio, FitRange{f.small_ratio_range_min, f.small_ratio_range_max, s.min_count});
     if (small.ok()) f.small_ratio_slope = value(small.slope);
     f.large_ratio_range_min = s.large_ratio_min / kappa;
     f.large_ratio_range_max = std::isfinite(mu) ? (1.0 - s.peak_exclusion) * mu : s.ratio_max;
@@ -179,8 +183,8 @@ ForceFits fit(const Superposition& sp, const ForceStatisticsSettings& s) {
     Estimate S;
     if (mu > 0.0 && !sp.ratio.empty()) {
       std::size_t sliding = 0;
-      if (std::isfinite(mu))
-        for (double u : sp.ratio) sliding += u >= (1.0 - eps) * mu;
+      for (std::size_t c = 0; c < sp.normal.size(); ++c)
+        sliding += at_coulomb_limit(sp.tangential[c], sp.normal[c], mu, eps) ? 1 : 0;
       S = value(static_cast<double>(sliding) / static_cast<double>(sp.ratio.size()));
     }
     f.sliding_fraction.push_back(S);

@@ -16,6 +16,7 @@
 #include "granjam/analysis/contact_network.hpp"
 #include "granjam/analysis/fits.hpp"
 #include "granjam/analysis/histogram.hpp"
+#include "granjam/analysis/network_statistics.hpp"
 
 namespace granjam::analysis {
 
@@ -52,7 +53,7 @@ struct ForceStatisticsSettings {
   std::size_t force_bins = 60;
   std::size_t angle_bins = 6;    ///< theta bins on [0, pi/2]
   double tail_min = 1.0;         ///< tail fits use f > this
-  std::vector<double> sliding_tolerances = {1e-3, 1e-6, 1e-2};
+  std::vector<double> sliding_tolerances = kDefaultSlidingTolerances;  ///< as `granjam info`
   // errors
   std::size_t bootstrap_resamples = 100;
   std::uint64_t bootstrap_seed = 1;
@@ -93,7 +94,8 @@ struct ForceFits {
   Estimate angle_ks_distance;     ///< sup |P_<(theta) - sin^(d-1) theta| (F14)
   std::vector<Estimate> sliding_fraction;  ///< S for every sliding tolerance (F9)
   // fit ranges as used (u)
-  double small_ratio_range_max = NAN, large_ratio_range_min = NAN, large_ratio_range_max = NAN;
+  double small_ratio_range_min = NAN, small_ratio_range_max = NAN, large_ratio_range_min = NAN,
+         large_ratio_range_max = NAN;
 };
 
 struct ForceStatistics {

@@ -57,10 +57,9 @@ Tensor<D> fabric_tensor(const ContactNetwork<D>& net, const RattlerAnalysis& r) 
 template <int D>
 std::size_t sliding_contacts(const ContactNetwork<D>& net, const RattlerAnalysis& r, double mu, double eps_s) {
   require_same_network(net, r);
-  if (std::isinf(mu)) return 0;  // |F_t| is finite: no contact reaches an infinite limit
   std::size_t count = 0;
   for (std::size_t c = 0; c < net.contact_count(); ++c)
-    if (r.in_backbone[c] && norm(net.tangential_force[c]) >= (1.0 - eps_s) * mu * net.normal_force[c]) ++count;
+    if (r.in_backbone[c] && at_coulomb_limit(norm(net.tangential_force[c]), net.normal_force[c], mu, eps_s)) ++count;
   return count;
 }
 

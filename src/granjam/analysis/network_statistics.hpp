@@ -8,6 +8,8 @@
 #include <optional>
 #include <vector>
 
+#include <cmath>
+
 #include "granjam/analysis/contact_network.hpp"
 
 namespace granjam::analysis {
@@ -25,6 +27,14 @@ double coordination_all(const ContactNetwork<D>& net);
 /// The per-grain fabric (1/N') sum_grains sum_contacts n n is z phi. Zero without a backbone.
 template <int D>
 Tensor<D> fabric_tensor(const ContactNetwork<D>& net, const RattlerAnalysis& r);
+
+/// The sliding test of (A7), |F_t| >= (1 - eps_s) mu F_n, in one expression for `info` and
+/// `analyze`: written with u = |F_t|/F_n instead, a contact exactly at the Coulomb cap rounds to
+/// either side (at eps_s = 0 the two had counted 100 % and 99.1 % of the same contacts). False at
+/// mu = inf (|F_t| is finite).
+inline bool at_coulomb_limit(double tangential_norm, double normal_force, double mu, double eps_s) {
+  return std::isfinite(mu) && tangential_norm >= (1.0 - eps_s) * mu * normal_force;
+}
 
 /// Number of backbone contacts with |F_t| >= (1 - eps_s) mu F_n (A7). None slides at mu = inf.
 template <int D>

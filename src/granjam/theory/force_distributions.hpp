@@ -39,7 +39,7 @@ double joint_force_density_over_g(double a, double f);
 double mean_normal_force(int dim, double a);
 double mean_tangential_force(int dim, double a);
 
-/// Ratio distribution at mu = inf from Eqs. 1 and 2 (the paper's Fig. 2 caption):
+/// Ratio distribution at mu = inf from Eqs. 1 and 2 (the paper's Fig. 1 caption):
 ///   P_inf(u) = kappa (d-1) / (1 + kappa^2 u^2)^(3/2) * (kappa u / sqrt(1 + kappa^2 u^2))^(d-2),
 /// independent of a, normalised on [0, inf); 0 for u < 0 and at u = inf.
 double ratio_density(int dim, double kappa, double u);

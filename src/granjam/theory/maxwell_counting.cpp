@@ -116,28 +116,48 @@ MaxwellPrediction predict_coordination(int dim, double kappa, double mu) {
   p.dim = dim;
   p.kappa = kappa;
   p.mu = mu;
+  const double c = kappa * mu;  // 0 at mu = 0, inf at mu = inf
+  // S, eta and z - z_inf all vanish as mu -> inf, where 1 - lambda C_inf(lambda mu) (Eq. 6) and
+  // 1 - (1 - S)/lambda subtract numbers close to 1 and lose every digit (S = -2e-16 instead of
+  // 5e-20 at kappa mu = 4e9). Each is written here as a product without that cancellation.
+  double z_above_inf = 0.0;  // z - z_inf
   if (dim == 3) {
     // x = (6 - z)/2 from Eq. 7; lambda = 1/x = 2/(6 - z), taken from x itself since 6 - z loses
     // digits at small x.
-    const double x = maxwell_cubic_root(kappa * mu);
+    const double x = maxwell_cubic_root(c);
     p.z = 6.0 - 2.0 * x;
     p.phi = volume_fraction_3d(p.z);
     p.lambda = x == 0.0 ? INFINITY : 1.0 / x;
+    // Along the cubic x^3 = 3 c^2 (1 - x), so with r = x/c: 1 - x = x r^2 / 3 (exact, no
+    // cancellation at x -> 1; 0 at c = inf), lambda C_inf(lambda mu) = 1/(x (1 + r^2)) = 1/(3 - 2x),
+    // S = 1 - 1/(3 - 2x) = 2 (1 - x)/(3 - 2x) and eta = 1 - x (1 - S) = 3 (1 - x)/(3 - 2x).
+    // At mu = 0 (x = 0) these are the limits S = 2/3, eta = 1 (THEORY.md).
+    const double one_minus_x = x == 0.0 ? 1.0 : x * (x / c) * (x / c) / 3.0;
+    p.sliding_fraction = 2.0 * one_minus_x / (3.0 - 2.0 * x);
+    p.eta = 3.0 * one_minus_x / (3.0 - 2.0 * x);
+    z_above_inf = 2.0 * one_minus_x;
   } else {
+    // Eq. 8 with s = c / sqrt(1 + c^2); lambda = 1, so S = 1 - s and eta = S. 1 - s without
+    // cancellation: 1/(q (q + c)) with q = sqrt(1 + c^2), or with t = 1/c for c > 1 (no overflow of
+    // c^2): t^2 / (w (1 + w)), w = sqrt(1 + t^2); 0 at c = inf.
     p.z = critical_coordination(dim, kappa, mu);
     p.lambda = 1.0;
+    double one_minus_s = 0.0;
+    if (c <= 1.0) {
+      const double q = std::sqrt(1.0 + c * c);
+      one_minus_s = 1.0 / (q * (q + c));
+    } else if (std::isfinite(c)) {
+      const double t = 1.0 / c, w = std::sqrt(1.0 + t * t);
+      one_minus_s = t * t / (w * (1.0 + w));
+    }
+    p.sliding_fraction = one_minus_s;
+    p.eta = one_minus_s;
+    z_above_inf = one_minus_s / (2.0 - one_minus_s);  // z - 3 = (1 - s)/(1 + s)
   }
-  if (std::isinf(p.lambda)) {
-    // 3D at mu = 0: lambda = 1/x diverges. Along the cubic, lambda C_inf(lambda mu) = 1/(x (1 + x^2/c^2))
-    // = 1/(3 - 2x) (using x^3 = 3 c^2 (1 - x)), so S = 1 - 1/(3 - 2x) -> 2/3 and eta -> 1 as x -> 0.
-    p.sliding_fraction = 2.0 / 3.0;
-  } else {
-    p.sliding_fraction = sliding_fraction(dim, kappa, mu, p.lambda);
-  }
-  p.eta = counting_weight(p.sliding_fraction, p.lambda);
   p.n_m = mobilised_contacts(p.sliding_fraction, p.z);
   p.isostatic_bound = isostatic_bound(dim, p.n_m);
-  p.isostatic_margin = p.z - p.isostatic_bound;
+  // z - (d + 1 + 2 n_m/d) from z - z_inf, which keeps its digits where z rounds to z_inf
+  p.isostatic_margin = z_above_inf - 2.0 * p.n_m / dim;
   return p;
 }
 

@@ -12,7 +12,7 @@
 
 namespace granjam::theory {
 
-/// The paper's kappa_inf (Fig. 2 caption): 3.80 in 2D, 3.43 in 3D.
+/// The paper's kappa_inf (Fig. 1 caption): 3.80 in 2D, 3.43 in 3D.
 inline constexpr double kPaperKappa2D = 3.80;
 inline constexpr double kPaperKappa3D = 3.43;
 double paper_kappa(int dim);
