@@ -69,6 +69,8 @@ add_test(NAME import_yade COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_impo
 set_tests_properties(import_yade PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300 ENVIRONMENT OMP_NUM_THREADS=1)
 add_test(NAME cli_analysis COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_analysis.sh $<TARGET_FILE:granjam>)
 set_tests_properties(cli_analysis PROPERTIES LABELS cli ENVIRONMENT OMP_NUM_THREADS=1)
+add_test(NAME cli_numbers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_numbers.sh $<TARGET_FILE:granjam>)
+set_tests_properties(cli_numbers PROPERTIES LABELS cli ENVIRONMENT OMP_NUM_THREADS=1)
 # The executable restarts itself with GOMP_SPINCOUNT=1000 unless the user set a wait policy (a second).
 add_test(NAME openmp_spin COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_openmp_spin.sh $<TARGET_FILE:granjam>)
 set_tests_properties(openmp_spin PROPERTIES LABELS cli SKIP_RETURN_CODE 77)

@@ -1,11 +1,16 @@
 #include "cli_common.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
+#include <cstdlib>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <string_view>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -39,14 +44,12 @@ CLI::Option* add_friction_option(CLI::App& app, double& mu, const std::string& d
       .add_option_function<std::string>(
           "--mu",
           [&mu](const std::string& text) {
-            if (text == "inf" || text == "infinity" || text == "Inf")
-              mu = INFINITY;
-            else {
-              const std::optional<double> value = parse_number(text);
-              if (!value || !std::isfinite(*value))
-                throw InputError("--mu", "must be a number >= 0 or inf (got '" + text + "')");
-              mu = *value;
-            }
+            // parse_number reads every spelling of infinity strtod knows (inf, INF, +Infinity, ...);
+            // an overflowing number such as 1e400 is refused, not taken for inf.
+            const std::optional<double> value = parse_number(text);
+            if (!value || std::isnan(*value) || *value < 0.0)
+              throw InputError("--mu", "must be a number >= 0 or inf (got '" + text + "')");
+            mu = *value + 0.0;  // -0 is 0 (printed as 0, not -0.0)
             require_friction("--mu", mu);
           },
           description + " (a number >= 0, or inf)")
@@ -57,9 +60,19 @@ void add_threads_option(CLI::App& app, std::optional<int>& threads) {
   app.add_option("--threads", threads, "OpenMP threads (default: all cores; where other jobs hold cores, fewer run faster: docs/benchmarks.md); results do not depend on it");
 }
 
+int max_threads() {
+  // More threads than cores only wait on each other; thousands of them fail in libgomp (or
+  // crash under a memory limit) before any work.
+  const unsigned cores = std::thread::hardware_concurrency();
+  return 8 * static_cast<int>(cores == 0 ? 16 : cores);
+}
+
 void apply_threads(const std::optional<int>& threads) {
   if (!threads) return;
   if (*threads < 1) throw InputError("--threads", "must be at least 1 (got " + std::to_string(*threads) + ")");
+  if (*threads > max_threads())
+    throw InputError("--threads", fmt::format("must be at most {} (8 per core of this machine; got {})", max_threads(),
+                                              *threads));
 #ifdef _OPENMP
   omp_set_num_threads(*threads);
 #endif
@@ -113,9 +126,15 @@ void require_creatable_directory(const std::string& option, const std::string& p
 const CLI::Validator& whole_number() {
   static const CLI::Validator check(
       [](const std::string& text) -> std::string {
-        const bool digits = !text.empty() && text.size() <= 20 &&
-                            text.find_first_not_of("0123456789") == std::string::npos;
-        return digits ? std::string() : fmt::format("must be a whole number >= 0 (got '{}')", text);
+        const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+        if (!digits) return fmt::format("must be a whole number >= 0 (got '{}')", text);
+        // Above 2^64 - 1 the conversion saturates: two different seeds would name one run.
+        const std::size_t lead = std::min(text.find_first_not_of('0'), text.size());
+        const std::string_view significant = std::string_view(text).substr(lead);
+        constexpr std::string_view kMax = "18446744073709551615";
+        if (significant.size() > kMax.size() || (significant.size() == kMax.size() && significant > kMax))
+          return fmt::format("must be a whole number <= {} (got '{}')", kMax, text);
+        return std::string();
       },
       "INT>=0");
   return check;
@@ -130,14 +149,14 @@ nlohmann::json number_json(double v) {
 nlohmann::json optional_json(const std::optional<double>& v) { return v ? number_json(*v) : nlohmann::json(nullptr); }
 
 std::optional<double> parse_number(const std::string& text) {
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-  if (text.empty() || used != text.size()) return std::nullopt;
+  // strtod rather than std::stod: stod throws on underflow, so 1e-310 (a subnormal the physics
+  // handles) was refused; an overflow (1e400, ERANGE with +-HUGE_VAL) is still refused.
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text.front()))) return std::nullopt;
+  errno = 0;
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size()) return std::nullopt;
+  if (errno == ERANGE && std::isinf(value)) return std::nullopt;
   return value;
 }
 

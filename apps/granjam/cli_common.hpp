@@ -32,7 +32,9 @@ CLI::Option* add_friction_option(CLI::App& app, double& mu, const std::string& d
 
 /// Adds --threads (OpenMP threads; default: all available) and applies it after parsing.
 void add_threads_option(CLI::App& app, std::optional<int>& threads);
-/// Throws InputError("--threads") for a count below 1.
+/// The largest --threads accepted: 8 per core (std::thread::hardware_concurrency).
+int max_threads();
+/// Throws InputError("--threads") for a count below 1 or above max_threads().
 void apply_threads(const std::optional<int>& threads);
 
 /// Checks before any work starts that `path` can be created: its directory exists and a file

@@ -43,6 +43,7 @@ struct AnalyzeOptions {
   std::optional<double> kappa_inf;
   int bootstrap = 100;
   std::uint64_t seed = 1;
+  bool include_not_static = false;  ///< analyse packings whose static_reached is not 1
   int angle_bins = 6;
   int ratio_bins_per_decade = 10;
 };
@@ -81,6 +82,10 @@ nlohmann::json estimate_json(const analysis::Estimate& e) {
 // The shortest form that reads back as the same double ("mu_0.3", "mu_0.001"): groups are keyed by
 // the exact mu, and six digits ({:g}) gave 0.3 and 0.3000001 one folder, the second group's tables
 // overwriting the first's.
+/// More resamples than this only cost time: the bootstrap error's own relative error is already
+/// about 1/sqrt(2 B) = 0.7 %.
+constexpr int kMaxBootstrap = 10000;
+
 std::string group_name(double mu) { return std::isinf(mu) ? "mu_inf" : fmt::format("mu_{}", mu); }
 
 void validate(const AnalyzeOptions& o) {
@@ -92,7 +97,8 @@ void validate(const AnalyzeOptions& o) {
   parse_sliding_tolerances(o.sliding_tolerances);
   if (o.kappa_inf && !(*o.kappa_inf > 0.0 && std::isfinite(*o.kappa_inf)))
     throw InputError("--kappa-inf", fmt::format("must be a finite number > 0 (got {})", *o.kappa_inf));
-  if (o.bootstrap < 0) throw InputError("--bootstrap", fmt::format("must be >= 0 (got {})", o.bootstrap));
+  if (o.bootstrap < 0 || o.bootstrap > kMaxBootstrap)
+    throw InputError("--bootstrap", fmt::format("must be between 0 and {} (got {})", kMaxBootstrap, o.bootstrap));
   if (o.angle_bins < 1 || o.angle_bins > 90)
     throw InputError("--angle-bins", fmt::format("must be between 1 and 90 (got {})", o.angle_bins));
   if (o.ratio_bins_per_decade < 1 || o.ratio_bins_per_decade > 100)
@@ -104,8 +110,30 @@ void validate(const AnalyzeOptions& o) {
     require_creatable_directory("--out", o.out);  // a directory that takes files
   else
     require_writable_output("--out", o.out);  // its parent must exist (mkdir, not mkdir -p)
-  for (const std::string& path : o.inputs)
+  std::vector<fs::path> seen;
+  for (const std::string& path : o.inputs) {
     if (!fs::is_regular_file(path, ec)) throw InputError(path, fmt::format("packing file '{}' does not exist", path));
+    // One file twice would count its contacts twice and halve the group's error bars.
+    const fs::path canonical = fs::weakly_canonical(path, ec);
+    for (std::size_t k = 0; k < seen.size(); ++k)
+      if (seen[k] == canonical)
+        throw InputError(path, fmt::format("packing file '{}' is given twice (also as '{}')", path, o.inputs[k]));
+    seen.push_back(canonical);
+  }
+}
+
+/// A packing is analysed only if the file says it is static (static_reached = 1, written by pack
+/// and import): the last state of a pack run that hit --max-steps, or a file without the
+/// attribute, would enter the force statistics as if jammed. --include-not-static lets them in.
+void require_static(const std::string& path, const io::PackingMetadata& metadata, bool include_not_static) {
+  if (include_not_static) return;
+  const auto it = metadata.integers.find("static_reached");
+  if (it == metadata.integers.end())
+    throw InputError(path, fmt::format("packing file '{}' has no attribute static_reached, so it is not known to be "
+                                       "static; pass --include-not-static to analyse it anyway", path));
+  if (it->second != 1)
+    throw InputError(path, fmt::format("packing file '{}' is not static (static_reached = {}); pass "
+                                       "--include-not-static to analyse it anyway", path, it->second));
 }
 
 /// The packing files of the inputs: a file as given; a campaign directory of granjam sweep
@@ -263,6 +291,7 @@ void run(const AnalyzeOptions& o) {
   std::vector<ForceSample> samples;
   for (const std::string& path : o.inputs) {
     const io::Packing<D> packing = io::read_packing<D>(path);
+    require_static(path, packing.metadata, o.include_not_static);
     PackingSummary s;
     s.path = path;
     s.mu = packing_friction(path, packing.metadata);
@@ -516,6 +545,9 @@ void register_analyze(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "seed of the bootstrap")->check(whole_number())->capture_default_str();
   cmd->add_option("--angle-bins", o->angle_bins, "theta bins of P(f, theta)/g(theta) on [0, pi/2]")->capture_default_str();
   cmd->add_option("--ratio-bins", o->ratio_bins_per_decade, "bins per decade of P_mu(u)")->capture_default_str();
+  cmd->add_flag("--include-not-static", o->include_not_static,
+                "also analyse packings whose file does not say static_reached = 1 (unfinished pack runs, imports "
+                "that failed the force-balance check)");
   cmd->callback([o] {
     o->inputs = expand_campaigns(o->inputs);
     validate(*o);

@@ -88,6 +88,22 @@ expect_error 2 "--kappa-inf" analyze "$work/p_0.3_1.h5" --out "$work/bad" --kapp
 expect_error 2 "--bootstrap" analyze "$work/p_0.3_1.h5" --out "$work/bad" --bootstrap -1
 expect_error 2 "--sliding-tolerance" analyze "$work/p_0.3_1.h5" --out "$work/bad" --sliding-tolerance 1.5
 expect_error 2 "--sliding-tolerance" analyze "$work/p_0.3_1.h5" --out "$work/bad" --sliding-tolerance 0.001,0.0010000001
+expect_error 2 "--bootstrap" analyze "$work/p_0.3_1.h5" --out "$work/bad" --bootstrap 100000
+expect_error 2 "given twice" analyze "$work/p_0.3_1.h5" "$work/./p_0.3_1.h5" --out "$work/bad"
+# A packing that is not static (the last state of a pack run that hit --max-steps) is refused,
+# and analysed on request.
+cp "$work/p_0.3_1.h5" "$work/not_static.h5"
+$python -c '
+import h5py, numpy, sys
+with h5py.File(sys.argv[1], "r+") as f:
+    f.attrs["static_reached"] = numpy.int64(0)
+' "$work/not_static.h5" || fail "could not write static_reached = 0"
+expect_error 2 "not_static.h5" analyze "$work/not_static.h5" --out "$work/bad"
+if "$granjam" analyze "$work/not_static.h5" --include-not-static --out "$work/an_not_static" >/dev/null 2>"$err"; then
+  passed=$((passed + 1))
+else
+  fail "analyze --include-not-static: $(cat "$err")"
+fi
 expect_error 2 "--angle-bins" analyze "$work/p_0.3_1.h5" --out "$work/bad" --angle-bins 0
 expect_error 2 "--rattler-min-contacts" analyze "$work/p_0.3_1.h5" --out "$work/bad" --rattler-min-contacts 0
 if [ -e "$work/bad" ]; then fail "analyze wrote '$work/bad' on bad input"; else passed=$((passed + 1)); fi

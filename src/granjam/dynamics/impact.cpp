@@ -12,6 +12,10 @@
 namespace granjam {
 namespace {
 
+/// Peak overlaps outside [kMinResolvedOverlap, kMaxImpactOverlap] R* are refused (below).
+constexpr double kMinResolvedOverlap = 1e-9;
+constexpr double kMaxImpactOverlap = 0.5;
+
 template <int D>
 Angular<D> spin_from(const std::vector<double>& w) {
   if constexpr (D == 2) {
@@ -32,6 +36,25 @@ std::vector<double> spin_values(const Angular<D>& w) {
     return {w[0], w[1], w[2]};
 }
 
+/// The elastic Hertz collision's peak overlap, from (1/2) m* v^2 = (8/15) E* sqrt(R*) delta^(5/2):
+///   delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5).
+/// Below 1e-9 R* the positions (about 80 R from the origin) cannot resolve it and the step,
+/// t_c / steps-per-contact, grows without bound (v = 1e-300 m/s gave dt = 1.5e50 s and a blow-up);
+/// above the engine's overlap bound (half the radius) the contact law no longer applies.
+void require_resolvable_impact(double mass_eff, double radius_eff, double youngs_eff, double speed) {
+  const double peak = std::pow(15.0 * mass_eff * speed * speed / (16.0 * youngs_eff * std::sqrt(radius_eff)), 0.4);
+  if (!(peak >= kMinResolvedOverlap * radius_eff))
+    throw InputError("--normal-velocity",
+                     fmt::format("{} m/s is too slow to resolve: the Hertz peak overlap would be {:.3g} of the radius R*, "
+                                 "below {:g}",
+                                 speed, peak / radius_eff, kMinResolvedOverlap));
+  if (!(peak <= kMaxImpactOverlap * radius_eff))
+    throw InputError("--normal-velocity",
+                     fmt::format("{} m/s is too fast: the Hertz peak overlap would be {:.3g} of the radius R*, above "
+                                 "{:g}, where the Hertz law does not hold",
+                                 speed, peak / radius_eff, kMaxImpactOverlap));
+}
+
 template <int D>
 ImpactResult run_impact(const ImpactSetup& s) {
   const bool wall = !s.radius2.has_value();
@@ -42,6 +65,7 @@ ImpactResult run_impact(const ImpactSetup& s) {
   const double youngs_eff =
       wall ? effective_moduli_with_rigid_wall(s.material).youngs : effective_moduli(s.material, s.material).youngs;
 
+  require_resolvable_impact(mass_eff, radius_eff, youngs_eff, s.normal_velocity);
   ImpactResult out;
   out.predicted_contact_time = hertz_contact_time(mass_eff, radius_eff, youngs_eff, s.normal_velocity);
   out.time_step = out.predicted_contact_time / s.steps_per_contact;
@@ -73,7 +97,7 @@ ImpactResult run_impact(const ImpactSetup& s) {
   settings.friction = s.friction;
   settings.restitution = s.restitution;
   settings.time_step = out.time_step;
-  settings.max_overlap_fraction = 0.5;
+  settings.max_overlap_fraction = kMaxImpactOverlap;
   Engine<D> engine(settings, box, std::move(p), walls);
 
   auto overlap = [&] {
@@ -113,6 +137,14 @@ ImpactResult run_impact(const ImpactSetup& s) {
   }
   if (!ended)
     throw BlowUpError(fmt::format("the contact did not end within {} steps; check --restitution", max_steps));
+  // Two grains slide past each other when the tangential motion during the contact is not small
+  // against their size: the contact then ends after a step or a few, not after about t_c, and no
+  // collision was resolved (--tangential-velocity 1e8 had reported contact time 0, restitution -1).
+  if (contact_steps < s.steps_per_contact / 10.0)
+    throw InputError("--tangential-velocity",
+                     fmt::format("the grains parted after {} of the about {:.0f} steps of a Hertz contact: the tangential "
+                                 "velocity {} m/s carries them past each other; lower it",
+                                 contact_steps, s.steps_per_contact, s.tangential_velocity));
   out.steps = engine.step_count();
   out.sliding_fraction = contact_steps ? static_cast<double>(sliding_steps) / contact_steps : 0.0;
   out.normal_restitution = -relative_normal_velocity() / s.normal_velocity;
