@@ -81,6 +81,9 @@ bad unwritable "output: cannot write '/proc/granjam-sweep-test'" $'[campaign]\no
 # A flag spelt with an underscore reaches pack as --keep-ladder (it was passed as --keep_ladder,
 # which pack did not know); pack then refuses it without --jamming, naming it.
 bad underscore_flag "key 'keep_ladder' (unit mu0.3): keeps the rungs" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3]\n[pack]\npressure = 1e6\nn = 150\nkeep_ladder = true'
+# One value spelt two ways is one packing, not two units.
+bad same_value "same_value.toml:4: key 'mu': value 0.10 is 0.1 again" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.1, "0.10"]'
+bad same_inf "key 'mu': value Infinity is inf again" $'[campaign]\noutput = "x"\n[grid]\nmu = ["inf", "Infinity"]'
 expect_error 2 "missing.toml" sweep "$work/missing.toml"
 expect_error 2 "--status" sweep --status "$work"
 if ls "$work" | grep -q -v '\.toml$'; then fail "bad campaigns left $(ls "$work" | grep -v '\.toml$')"; else passed=$((passed + 1)); fi

@@ -1,8 +1,11 @@
 // Campaign files (campaign_file.hpp; docs/campaigns.md).
 #include "granjam/campaign/campaign_file.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include <fmt/format.h>
@@ -33,6 +36,17 @@ std::string value_text(const std::string& file, const std::string& key, const to
   }
   if (n.is_string()) return *n.value<std::string>();
   throw InputError(where(file, n), fmt::format("key '{}': must be a number or a string", key));
+}
+
+/// The value a grid entry stands for, to find one listed twice: numbers by their value (0.1 and
+/// "0.10", inf and "Infinity" are one value and would make two units of the same packing), any
+/// other text as written.
+std::string value_identity(const std::string& text) {
+  if (text.empty()) return text;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || std::isspace(static_cast<unsigned char>(text.front()))) return text;
+  return std::isinf(v) ? (v > 0 ? "inf" : "-inf") : fmt::format("{}", v);
 }
 
 /// File-name-safe form of a value for unit names.
@@ -111,11 +125,14 @@ Campaign read_campaign(const std::string& path, const KeyCheck& check) {
       if (!values || values->empty())
         throw InputError(where(path, v), fmt::format("key '{}': a [grid] entry must be a non-empty list", key));
       std::vector<Setting> list;
-      std::set<std::string> seen;
+      std::map<std::string, std::string> seen;  // value_identity -> the text first listed
       for (const toml::node& x : *values) {
         const std::string text = value_text(path, key, x, is_flag);
-        if (!seen.insert(text).second)
-          throw InputError(where(path, x), fmt::format("key '{}': value {} is listed twice", key, text));
+        const auto [it, fresh] = seen.emplace(value_identity(text), text);
+        if (!fresh)
+          throw InputError(where(path, x), it->second == text
+                                               ? fmt::format("key '{}': value {} is listed twice", key, text)
+                                               : fmt::format("key '{}': value {} is {} again", key, text, it->second));
         list.push_back({key, text, static_cast<int>(x.source().begin.line)});
       }
       c.grid.emplace_back(key, list);
