@@ -1,11 +1,28 @@
 // granjam: jammed packings of frictional grains. One executable, one subcommand per job.
 #include <iostream>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "commands.hpp"
 #include "openmp_spin.hpp"
 #include "granjam/util/errors.hpp"
+
+namespace {
+
+/// CLI11 answers a mistyped subcommand ("granjam pakc") with "A subcommand is required"; name it
+/// and the subcommands there are instead.
+void require_known_subcommand(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return;
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    if (sub->get_name() == argv[1]) return;
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  throw CLI::ParseError(std::string("unknown subcommand '") + argv[1] + "' (" + names + ")", CLI::ExitCodes::ExtrasError);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   granjam::cli::adopt_shared_machine_openmp_spin(argv);
@@ -24,6 +41,7 @@ int main(int argc, char** argv) {
   granjam::cli::register_theory(app);
   granjam::cli::register_import(app);
   try {
+    require_known_subcommand(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

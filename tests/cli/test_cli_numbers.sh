@@ -2,7 +2,8 @@
 # How the command line reads numbers: every spelling of infinity for --mu and none of overflow,
 # NaN or a negative; subnormal and negative-zero friction; seeds above 2^64 - 1 refused instead of
 # saturated; --threads bounded; impact speeds the positions cannot resolve, and a tangential
-# velocity that carries the grains past each other, refused with the option named.
+# velocity that carries the grains past each other, refused with the option named; a mistyped
+# subcommand and a directory for a campaign file named as such.
 # Usage: test_cli_numbers.sh PATH/TO/granjam
 set -u
 granjam=$1
@@ -47,6 +48,9 @@ expect_error 2 "--threads" simulate --n 100 --threads 100000
 expect_error 2 "--normal-velocity" impact --normal-velocity 1e-300
 expect_error 2 "--normal-velocity" impact --normal-velocity 1e5
 expect_error 2 "--tangential-velocity" impact --tangential-velocity 1e8 --mu 0.5
+# A mistyped subcommand is named; a directory given as a campaign file is called one.
+expect_error 2 "unknown subcommand 'pakc'" pakc --n 100
+expect_error 2 "is a directory" sweep "$work"
 [ -e "$work/p.h5" ] && fail "a refused or checked run wrote '$work/p.h5'" || passed=$((passed + 1))
 
 echo "$passed passed, $failed failed"

@@ -73,6 +73,8 @@ void append_setting(std::vector<std::string>& args, const Setting& s, bool is_fl
 Campaign read_campaign(const std::string& path, const KeyCheck& check) {
   Campaign c;
   c.file = path;
+  if (fs::is_directory(path))
+    throw InputError(path, fmt::format("'{}' is a directory; give the campaign's TOML file (or --status DIR)", path));
   if (!fs::is_regular_file(path)) throw InputError(path, fmt::format("campaign file '{}' does not exist", path));
   toml::table root;
   try {
