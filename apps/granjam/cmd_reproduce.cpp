@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <fcntl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -35,6 +37,27 @@ struct ReproduceOptions {
   std::vector<std::string> campaigns;
 };
 
+/// Whether `python -c "import MODULES"` succeeds (its output discarded): a Python without numpy
+/// had ended the run in a traceback, and /bin/false silently with code 1.
+bool python_imports(const std::string& python, const std::string& modules) {
+  const pid_t pid = fork();
+  if (pid < 0) return true;  // cannot probe: let the run itself report
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) {
+      dup2(null, STDOUT_FILENO);
+      dup2(null, STDERR_FILENO);
+    }
+    const std::string code = "import " + modules;
+    execl(python.c_str(), python.c_str(), "-c", code.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return true;
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
 void run(const ReproduceOptions& o) {
   if (o.scale != "quick" && o.scale != "paper" && o.scale != "smoke")
     throw InputError("--scale", fmt::format("must be quick, paper or smoke (got '{}')", o.scale));
@@ -49,6 +72,10 @@ void run(const ReproduceOptions& o) {
   if (fs::is_directory(o.python, ec) || access(o.python.c_str(), X_OK) != 0)
     throw InputError("--python", fmt::format("'{}' is not executable (Debian's python3 with python3-numpy and "
                                              "python3-matplotlib)", o.python));
+  const std::string modules = o.no_figures ? "numpy" : "numpy, matplotlib";
+  if (!python_imports(o.python, modules))
+    throw InputError("--python", fmt::format("'{}' cannot import {} (Debian's /usr/bin/python3 with python3-numpy and "
+                                             "python3-matplotlib can)", o.python, modules));
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
   if (ec) throw std::runtime_error("cannot find the granjam executable (/proc/self/exe): " + ec.message());
 

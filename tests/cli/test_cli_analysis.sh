@@ -120,6 +120,7 @@ expect_error 2 "--threads" reproduce --out "$work/rq" --threads 0
 expect_error 2 "--out" reproduce --out "$work/plain_file"
 expect_error 2 "--out" reproduce --out /nonexistent/dir/rq
 expect_error 2 "--scripts" reproduce --out "$work/rq" --scripts "$work"
+expect_error 2 "--python" reproduce --out "$work/rq" --python /bin/false
 if [ -e "$work/rq" ]; then fail "reproduce created '$work/rq'"; else passed=$((passed + 1)); fi
 
 echo "$passed passed, $failed failed"
