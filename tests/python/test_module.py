@@ -115,9 +115,13 @@ def test_info_matches_the_cli(which, request):
     cli = cli_json("info", str(path))
     for key in ["z", "z_all", "rattler_fraction", "phi", "pressure", "kappa", "n_m", "isostatic_margin",
                 "force_residual", "torque_residual", "isostatic_bound"]:
+        # A mu = 0.3 packing defines every one of them: close(None, None) must not hide a shared
+        # regression to null.
+        assert py[key] is not None and cli[key] is not None, key
         assert close(py[key], cli[key]), (key, py[key], cli[key])
     for key in ["dim", "n", "contacts", "rattlers", "rattler_min_contacts", "mu"]:
         assert py[key] == cli[key], key
+    assert py["sliding_fraction"] is not None
     assert close(py["sliding_fraction"], cli["sliding_fraction"]["0.001"])
 
 
@@ -127,6 +131,7 @@ def test_info_options_match_the_cli(packing3d):
                    "--mu", "0.5")
     assert py["z"] > 0 and py["n_m"] is not None
     for key in ["z", "rattler_fraction", "n_m", "isostatic_margin", "kappa"]:
+        assert py[key] is not None, key
         assert close(py[key], cli[key]), key
 
 
