@@ -13,6 +13,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "output_not_input.hpp"
 #include "granjam/analysis/bond_order.hpp"
 #include "granjam/analysis/contact_network.hpp"
 #include "granjam/io/lammps_data.hpp"
@@ -119,6 +120,7 @@ void register_export(CLI::App& app) {
     if (o->format != "lammps-data" && o->format != "lammps-dump" && o->format != "xyz" && o->format != "vtk")
       throw InputError("--format", fmt::format("must be lammps-data, lammps-dump, xyz or vtk (got '{}')", o->format));
     require_writable_output("--output", o->output);
+    require_output_not_input("--output", o->output, {{"the input", o->input}});
     const bool hdf5 = io::is_hdf5_file(o->input);
     const int dim = hdf5 ? io::packing_dimension(o->input) : o->dim;
     if (hdf5 && dim_option->count() > 0 && o->dim != dim)

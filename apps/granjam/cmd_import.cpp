@@ -14,6 +14,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "output_not_input.hpp"
 #include "granjam/analysis/import_check.hpp"
 #include "granjam/io/import_sources.hpp"
 #include "granjam/io/packing_file.hpp"
@@ -178,6 +179,7 @@ void execute(const ImportOptions& o, double mu, bool has_mu) {
     throw InputError("format", fmt::format("must be lammps, liggghts or yade (got '{}')", o.format));
   const std::optional<int> dim = parse_dim(o.dim);
   require_writable_output("--output", o.output);
+  require_output_not_input("--output", o.output, {{"the grains file", o.grains}, {"the contacts file", o.contacts}});
   if (!(o.force_threshold >= 0.0) || !std::isfinite(o.force_threshold))
     throw InputError("--force-threshold", fmt::format("must be a finite number >= 0 (got {})", o.force_threshold));
   if (o.rattler_min_contacts && *o.rattler_min_contacts < 1)

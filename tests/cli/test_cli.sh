@@ -110,6 +110,14 @@ else
 fi
 # A packing file carries its dimension: a --dim that contradicts it is refused (it was ignored).
 expect_error 2 "--dim" export "$cache/s.h5" --format xyz --dim 3 -o "$cache/x.xyz"
+# Output = input: export p.h5 -o p.h5 had replaced the packing with a LAMMPS data file (exit 0),
+# also spelt ./ or through a symbolic link. The input stays as it was.
+cp "$cache/s.h5" "$cache/same.h5" && cp "$cache/s.h5" "$cache/same_kept.h5" && ln -s same.h5 "$cache/same_link.h5"
+expect_error 2 "--output: '$cache/same.h5' is the input '$cache/same.h5'" export "$cache/same.h5" -o "$cache/same.h5"
+expect_error 2 "--output: '$cache/./same.h5' is the input" export "$cache/same.h5" --format xyz -o "$cache/./same.h5"
+expect_error 2 "--output: '$cache/same_link.h5' is the input" export "$cache/same.h5" -o "$cache/same_link.h5"
+expect_error 2 "--output: '$cache/same.h5' is the input '$cache/same_link.h5'" export "$cache/same_link.h5" -o "$cache/same.h5"
+if cmp -s "$cache/same.h5" "$cache/same_kept.h5" && [ -L "$cache/same_link.h5" ]; then passed=$((passed + 1)); else fail "export -o its input changed it"; fi
 # bench --packing takes a packing file too, and starts from its grains: the touching pairs at
 # step 0 are the file's contacts (info). (Its forces are bench's standard material's, so the
 # pressure is not the file's.)

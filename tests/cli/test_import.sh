@@ -192,6 +192,26 @@ head -n 50 "$work/interactions.csv" >"$work/cutinter.csv"
 expect_error 2 "cutinter.csv: line 51: unexpected end of file: 48 rows, but line 1 declares 192" \
   import yade "$work/bodies.csv" "$work/cutinter.csv" -o "$bad"
 if [ -e "$bad" ] || ls "$work"/bad.h5.tmp.* >/dev/null 2>&1; then fail "an import that failed wrote '$bad'"; else passed=$((passed + 1)); fi
+# An output that is one of the inputs: the import replaced the dump or table it read with HDF5
+# (exit 0). Also as ./ spelling and through a symbolic link; the inputs stay as they were.
+mkdir "$work/kept"
+cp "$work/atoms.dump" "$work/pairs.dump" "$work/liggghts.dump" "$work/bodies.csv" "$work/interactions.csv" "$work/kept/"
+ln -s atoms.dump "$work/atoms_link.dump"
+expect_error 2 "--output: '$work/atoms.dump' is the grains file '$work/atoms.dump'" \
+  import lammps "$work/atoms.dump" "$work/pairs.dump" --mu 0.4 -o "$work/atoms.dump"
+expect_error 2 "--output: '$work/./pairs.dump' is the contacts file" \
+  import lammps "$work/atoms.dump" "$work/pairs.dump" --mu 0.4 -o "$work/./pairs.dump"
+expect_error 2 "is the grains file '$work/atoms_link.dump'" \
+  import lammps "$work/atoms_link.dump" "$work/pairs.dump" --mu 0.4 -o "$work/atoms.dump"
+expect_error 2 "--output: '$work/atoms_link.dump' is the grains file" \
+  import lammps "$work/atoms.dump" "$work/pairs.dump" --mu 0.4 -o "$work/atoms_link.dump"
+expect_error 2 "is the contacts file" import liggghts "$work/atoms.dump" "$work/liggghts.dump" --mu 0.4 -o "$work/liggghts.dump"
+expect_error 2 "is the grains file" import yade "$work/bodies.csv" "$work/interactions.csv" -o "$work/bodies.csv"
+expect_error 2 "is the contacts file" import yade "$work/bodies.csv" "$work/interactions.csv" -o "$work/interactions.csv"
+for f in atoms.dump pairs.dump liggghts.dump bodies.csv interactions.csv; do
+  if cmp -s "$work/$f" "$work/kept/$f"; then passed=$((passed + 1)); else fail "import -o $f changed the input $f"; fi
+done
+if [ -L "$work/atoms_link.dump" ]; then passed=$((passed + 1)); else fail "import -o replaced the link atoms_link.dump"; fi
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
