@@ -118,6 +118,10 @@ expect_error 2 "--output: '$cache/./same.h5' is the input" export "$cache/same.h
 expect_error 2 "--output: '$cache/same_link.h5' is the input" export "$cache/same.h5" -o "$cache/same_link.h5"
 expect_error 2 "--output: '$cache/same.h5' is the input '$cache/same_link.h5'" export "$cache/same_link.h5" -o "$cache/same.h5"
 if cmp -s "$cache/same.h5" "$cache/same_kept.h5" && [ -L "$cache/same_link.h5" ]; then passed=$((passed + 1)); else fail "export -o its input changed it"; fi
+# A 3D data file exported with --dim 2 lost z (every z written as 0, the grains overlapping);
+# refused as import refuses it.
+expect_error 2 "--dim: 2D needs every grain at the same z, but $packing line " export "$packing" --dim 2 -o "$cache/flat.data"
+if [ -e "$cache/flat.data" ]; then fail "export --dim 2 of a 3D data file wrote it"; else passed=$((passed + 1)); fi
 # bench --packing takes a packing file too, and starts from its grains: the touching pairs at
 # step 0 are the file's contacts (info). (Its forces are bench's standard material's, so the
 # pressure is not the file's.)

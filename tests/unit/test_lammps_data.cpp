@@ -343,7 +343,7 @@ TEST(lammps_data, ReadsHandWrittenFile2DWithCrlfAndNoVelocities) {
              "Atoms\r\n"
              "\r\n"
              "20 1 1.0 3.0 12.0 -6.0 0.0 0 1 0\r\n"
-             "7 1 2.0 3.0 19.5 4.0 0.25\r\n");
+             "7 1 2.0 3.0 19.5 4.0 0.0\r\n");
   const io::LammpsData<2> d = io::read_lammps_data<2>(path);
   ASSERT_EQ(d.particles.size(), 2u);
   EXPECT_EQ(d.ids, (std::vector<long long>{7, 20}));
@@ -416,6 +416,26 @@ TEST(lammps_data, BaseFileOfTheMalformedCasesIsValid) {
   const std::string path = dir.file("base.data");
   write_text(path, join_lines(base_lines()));
   EXPECT_EQ(io::read_lammps_data<3>(path).particles.size(), 4u);
+}
+
+// A 3D file read as 2D lost z (granjam export --dim 2 wrote every z as 0, the grains overlapping);
+// it is refused as granjam import refuses it, naming --dim, the file and the two lines.
+TEST(lammps_data, RefusesA3DFileReadAs2D) {
+  TempDir dir;
+  const std::string path = dir.file("base.data");
+  write_text(path, join_lines(base_lines()));
+  try {
+    (void)io::read_lammps_data<2>(path);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.parameter(), "--dim");
+    EXPECT_EQ(std::string(e.what()),
+              "2D needs every grain at the same z, but " + path + " line 11 has z = 0.1 and line 12 z = 0.3");
+  }
+  // One plane, at any z inside the box, reads in 2D.
+  auto planar = base_lines();
+  for (int line = 11; line <= 14; ++line) planar[line - 1] = fmt::format("{} 1 0.1 1000 0.{} 0.{} 0.25", line - 10, line - 9, line - 9);
+  write_text(path, join_lines(planar));
   EXPECT_EQ(io::read_lammps_data<2>(path).particles.size(), 4u);
 }
 

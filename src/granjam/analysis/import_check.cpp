@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "granjam/io/grain_plane.hpp"
 #include "granjam/material/material.hpp"
 #include "granjam/neighbor/verlet_list.hpp"
 #include "granjam/util/errors.hpp"
@@ -71,21 +72,17 @@ void require_periodic(const io::ImportedState& s) {
 }  // namespace
 
 int imported_dimension(const io::ImportedState& s, std::optional<int> requested) {
-  const io::ImportedGrain* off_plane = nullptr;
-  if (s.has_z)
-    for (const auto& g : s.grains)
-      if (g.position[2] != s.grains.front().position[2]) {
-        off_plane = &g;
-        break;
-      }
+  const std::optional<std::size_t> off_plane =
+      s.has_z ? io::first_grain_off_plane(s.grains.size(), [&](std::size_t i) { return s.grains[i].position[2]; })
+              : std::nullopt;
   if (!requested) return off_plane ? 3 : 2;
   if (*requested != 2 && *requested != 3)
     throw InputError("--dim", fmt::format("must be 2, 3 or auto (got {})", *requested));
-  if (*requested == 2 && off_plane)
-    throw InputError("--dim", fmt::format("2D needs every grain at the same z, but {} line {} has z = {} and line {} "
-                                          "z = {}",
-                                          s.grains_file, s.grains.front().line, s.grains.front().position[2],
-                                          off_plane->line, off_plane->position[2]));
+  if (*requested == 2 && off_plane) {
+    const io::ImportedGrain& first = s.grains.front();
+    const io::ImportedGrain& off = s.grains[*off_plane];
+    throw io::off_plane_error(s.grains_file, first.line, first.position[2], off.line, off.position[2]);
+  }
   if (*requested == 3 && !s.has_z) throw InputError("--dim", fmt::format("3D needs z coordinates; {} has none", s.grains_file));
   return *requested;
 }

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "granjam/io/atomic_file.hpp"
+#include "granjam/io/grain_plane.hpp"
 #include "granjam/io/text_tokens.hpp"
 #include "granjam/material/material.hpp"
 #include "granjam/util/errors.hpp"
@@ -336,7 +337,14 @@ class Reader {
 
   // --- result ---------------------------------------------------------------------------------
 
+  /// A 2D read keeps x and y: a 3D file read as 2D would lose z and let its grains overlap.
+  void require_one_z_plane() const {
+    const auto off = first_grain_off_plane(atoms_.size(), [&](std::size_t i) { return atoms_[i].x[2]; });
+    if (off) throw off_plane_error(path_, atoms_.front().line, atoms_.front().x[2], atoms_[*off].line, atoms_[*off].x[2]);
+  }
+
   LammpsData<D> assemble() {
+    if constexpr (D == 2) require_one_z_plane();  // atoms_ still in file order
     std::sort(atoms_.begin(), atoms_.end(), [](const AtomRecord& a, const AtomRecord& b) { return a.id < b.id; });
     LammpsData<D> data;
     data.box = box_;

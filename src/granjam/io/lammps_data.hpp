@@ -53,10 +53,11 @@ void write_lammps_data(const std::string& path, const PeriodicBox<D>& box, const
 ///   "Masses", "... Coeffs" and "... Type Labels". Any other section (Bonds, Ellipsoids, ...) is
 ///   rejected. In 2D, vz, wx and wy of the Velocities lines are ignored.
 /// Atoms may come in any id order; grains are stored sorted by id. Radius = diameter / 2 and
-/// the mass follows from Particles::add (sphere mass). In 2D z is ignored but must lie within
-/// [zlo, zhi].
+/// the mass follows from Particles::add (sphere mass). In 2D every atom must have the same z
+/// (io::first_grain_off_plane, the rule of granjam import), within [zlo, zhi]; z is then dropped.
 /// Errors throw granjam::InputError(path, "line N: <what>"), with N the 1-based line number
-/// (for a file that ends too early, the line after the last one).
+/// (for a file that ends too early, the line after the last one); atoms off one z plane in 2D
+/// throw io::off_plane_error (InputError("--dim"), naming the file and both lines).
 template <int D>
 LammpsData<D> read_lammps_data(const std::string& path);
 
