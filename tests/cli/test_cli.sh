@@ -122,6 +122,29 @@ if cmp -s "$cache/same.h5" "$cache/same_kept.h5" && [ -L "$cache/same_link.h5" ]
 # refused as import refuses it.
 expect_error 2 "--dim: 2D needs every grain at the same z, but $packing line " export "$packing" --dim 2 -o "$cache/flat.data"
 if [ -e "$cache/flat.data" ]; then fail "export --dim 2 of a 3D data file wrote it"; else passed=$((passed + 1)); fi
+# A NaN or an infinity in a packing file: info, export, analyze and bench had read it (exit 0,
+# 'pressure nan'); each now names the file, the dataset and the row.
+for spot in "particles/position 3 1 nan" "particles/velocity 0 0 inf" "particles/angular_velocity 5 - nan" \
+  "contacts/normal_force 0 - nan" "contacts/tangential_force 0 1 -inf"; do
+  read -r name row col value <<<"$spot"
+  $python - "$cache/s.h5" "$cache/nonfinite.h5" "$name" "$row" "$col" "$value" <<'PY' || fail "writing a packing with $spot"
+import shutil, sys, h5py
+shutil.copy(sys.argv[1], sys.argv[2])
+name, row, col, value = sys.argv[3], int(sys.argv[4]), sys.argv[5], float(sys.argv[6])
+with h5py.File(sys.argv[2], "r+") as f:
+    d = f[name]
+    if col == "-":
+        d[row] = value
+    else:
+        d[row, int(col)] = value
+PY
+  needle="packing file '$cache/nonfinite.h5': /$name: row $row holds"
+  expect_error 2 "$cache/nonfinite.h5: $needle" info "$cache/nonfinite.h5"
+  expect_error 2 "$needle" export "$cache/nonfinite.h5" --format xyz -o "$cache/nonfinite.xyz"
+  expect_error 2 "$needle" analyze "$cache/nonfinite.h5" --out "$cache/nonfinite_an"
+  expect_error 2 "--packing: '$cache/nonfinite.h5' (a 2D packing file expected): $needle" bench --dim 2 --packing "$cache/nonfinite.h5" --steps 5 --threads 1
+done
+if [ -e "$cache/nonfinite.xyz" ] || [ -e "$cache/nonfinite_an" ]; then fail "a packing file with NaN was exported or analysed"; else passed=$((passed + 1)); fi
 # bench --packing takes a packing file too, and starts from its grains: the touching pairs at
 # step 0 are the file's contacts (info). (Its forces are bench's standard material's, so the
 # pressure is not the file's.)

@@ -406,6 +406,63 @@ void edit_hdf5(const std::string& path, const std::function<void(hid_t)>& edit) 
   ASSERT_GE(H5Fclose(file), 0);
 }
 
+/// Overwrites value `index` (row-major) of float64 dataset `name` in the file at `path`.
+void overwrite_value(const std::string& path, const char* name, std::size_t index, double value) {
+  edit_hdf5(path, [&](hid_t file) {
+    const hid_t set = H5Dopen2(file, name, H5P_DEFAULT);
+    ASSERT_GE(set, 0) << name;
+    const hid_t space = H5Dget_space(set);
+    std::vector<double> values(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space)));
+    ASSERT_GE(H5Dread(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
+    values.at(index) = value;
+    ASSERT_GE(H5Dwrite(set, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
+    H5Sclose(space);
+    H5Dclose(set);
+  });
+}
+
+template <typename Dim>
+class packing_finite_values : public ::testing::Test {};
+TYPED_TEST_SUITE(packing_finite_values, testing_support::Dimensions, testing_support::DimensionName);
+
+// A NaN or an infinity in a state was read as a packing (info printed 'pressure nan Pa'): every
+// float dataset of the state must be finite, and the error names the file, dataset and row.
+TYPED_TEST(packing_finite_values, a_nan_or_infinity_is_an_error_naming_the_dataset_and_row) {
+  constexpr int D = TypeParam::value;
+  constexpr std::size_t W = D == 2 ? 1 : 3;  // values per row of angular_velocity
+  TempDir dir;
+  io::Packing<D> p = random_packing<D>(10, 7);
+  p.contacts.pairs = {{{0, 5}}, {{2, 3}}, {{7, 9}}};
+  p.contacts.normal_force = {1.0, 2.0, 3.0};
+  p.contacts.tangential_force = {Vec<D>{}, Vec<D>{}, Vec<D>{}};
+  p.contacts.sliding = {0, 0, 0};
+  struct Case {
+    const char* dataset;
+    std::size_t index;
+    double value;
+    std::string row;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const std::vector<Case> cases = {
+      {"/particles/position", 4 * D + 1, nan, "row 4"},
+      {"/particles/velocity", 9 * D, -inf, "row 9"},
+      {"/particles/angular_velocity", 2 * W, inf, "row 2"},
+      {"/particles/radius", 3, nan, "grain 3"},
+      {"/particles/mass", 6, inf, "grain 6"},
+      {"/box/lengths", D - 1, nan, "length nan"},
+      {"/contacts/normal_force", 1, nan, "row 1"},
+      {"/contacts/tangential_force", 2 * D + (D - 1), inf, "row 2"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.dataset);
+    const std::string path = dir.file("bad.h5");
+    io::write_packing(path, p);
+    ASSERT_NO_THROW((void)io::read_packing<D>(path));
+    overwrite_value(path, c.dataset, c.index, c.value);
+    expect_input_error_naming([&] { (void)io::read_packing<D>(path); }, path, std::string(c.dataset) + ": " + c.row);
+  }
+}
+
 template <typename Dim>
 class packing_checksum_file : public ::testing::Test {};
 TYPED_TEST_SUITE(packing_checksum_file, testing_support::Dimensions, testing_support::DimensionName);

@@ -301,6 +301,18 @@ class Reader {
     return out;
   }
 
+  /// Reads the float64 dataset `name` of the given shape and fails naming its first row (rows of
+  /// shape[1] values, or single values) that holds a NaN or an infinity: such a state is no
+  /// packing, and analyses of it print nan instead of an error.
+  std::vector<double> finite_dataset(const char* name, const std::vector<hsize_t>& shape) const {
+    std::vector<double> values = dataset<double>(name, shape, H5T_FLOAT, H5T_NATIVE_DOUBLE);
+    const std::size_t width = shape.size() > 1 ? static_cast<std::size_t>(shape[1]) : 1;
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (!std::isfinite(values[k]))
+        fail(fmt::format("{}: row {} holds {} (every value must be finite)", name, k / width, values[k]));
+    return values;
+  }
+
   /// Every one-dimensional float64 dataset of group /protocol, if the group exists.
   std::map<std::string, std::vector<double>> series() const {
     std::map<std::string, std::vector<double>> out;
@@ -701,11 +713,10 @@ Packing<D> read_packing(const std::string& path) {
 
   const hsize_t n = in.length("/particles/radius");
   const std::vector<hsize_t> shape_nd{n, static_cast<hsize_t>(D)}, shape_n{n};
-  const auto position = in.dataset<double>("/particles/position", shape_nd, H5T_FLOAT, H5T_NATIVE_DOUBLE);
+  const auto position = in.finite_dataset("/particles/position", shape_nd);
   const auto radius = in.dataset<double>("/particles/radius", shape_n, H5T_FLOAT, H5T_NATIVE_DOUBLE);
-  const auto velocity = in.dataset<double>("/particles/velocity", shape_nd, H5T_FLOAT, H5T_NATIVE_DOUBLE);
-  const auto spin = in.dataset<double>("/particles/angular_velocity",
-                                       D == 2 ? shape_n : std::vector<hsize_t>{n, 3}, H5T_FLOAT, H5T_NATIVE_DOUBLE);
+  const auto velocity = in.finite_dataset("/particles/velocity", shape_nd);
+  const auto spin = in.finite_dataset("/particles/angular_velocity", D == 2 ? shape_n : std::vector<hsize_t>{n, 3});
   const auto mass = in.dataset<double>("/particles/mass", shape_n, H5T_FLOAT, H5T_NATIVE_DOUBLE);
   const auto id = in.dataset<std::uint32_t>("/particles/id", shape_n, H5T_INTEGER, H5T_NATIVE_UINT32);
 
@@ -740,9 +751,8 @@ Packing<D> read_packing(const std::string& path) {
 
   const hsize_t m = in.length("/contacts/normal_force");
   const auto pairs = in.dataset<std::uint32_t>("/contacts/pairs", {m, 2}, H5T_INTEGER, H5T_NATIVE_UINT32);
-  const auto normal = in.dataset<double>("/contacts/normal_force", {m}, H5T_FLOAT, H5T_NATIVE_DOUBLE);
-  const auto tangential = in.dataset<double>("/contacts/tangential_force", {m, static_cast<hsize_t>(D)}, H5T_FLOAT,
-                                             H5T_NATIVE_DOUBLE);
+  const auto normal = in.finite_dataset("/contacts/normal_force", {m});
+  const auto tangential = in.finite_dataset("/contacts/tangential_force", {m, static_cast<hsize_t>(D)});
   const auto sliding = in.dataset<std::uint8_t>("/contacts/sliding", {m}, H5T_INTEGER, H5T_NATIVE_UINT8);
   PackingContacts<D>& c = out.contacts;
   const auto mc = static_cast<std::size_t>(m);

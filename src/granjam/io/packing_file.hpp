@@ -110,7 +110,8 @@ void write_packing(const std::string& path, const Packing<D>& p);
 /// and inverse inertia follow from them (1/m, 1/(2/5 m R^2)); forces and torques are zero.
 /// Every root attribute but dim and content_checksum goes into the metadata by type;
 /// content_checksum (a string, optional) goes into stored_checksum. Errors (missing file, not HDF5,
-/// missing dataset or attribute, wrong shape or type, dim other than D, invalid values) throw
+/// missing dataset or attribute, wrong shape or type, dim other than D, invalid values such as a
+/// NaN or infinite position, velocity, spin or contact force, named by dataset and row) throw
 /// granjam::InputError(path, "packing file '<path>': <what>").
 template <int D>
 Packing<D> read_packing(const std::string& path);
