@@ -100,3 +100,7 @@ set_tests_properties(python_module PROPERTIES LABELS python SKIP_RETURN_CODE 77 
 # cmake --install into a temporary DESTDIR: the CLI and the module, which imports from there alone.
 add_test(NAME python_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_install_check.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(python_install PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 120 ENVIRONMENT OMP_NUM_THREADS=1)
+
+# Oracles for gaps a mutation review found (springs across rebuilds, tangential damping and G*,
+# the file's force signs, every dataset in the content checksum).
+granjam_test(test_spring_history physics physics/test_spring_history.cpp)
