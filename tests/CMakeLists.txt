@@ -104,3 +104,4 @@ set_tests_properties(python_install PROPERTIES LABELS python SKIP_RETURN_CODE 77
 # Oracles for gaps a mutation review found (springs across rebuilds, tangential damping and G*,
 # the file's force signs, every dataset in the content checksum).
 granjam_test(test_spring_history physics physics/test_spring_history.cpp)
+granjam_test(test_tangential_damping unit unit/test_tangential_damping.cpp)
