@@ -105,3 +105,4 @@ set_tests_properties(python_install PROPERTIES LABELS python SKIP_RETURN_CODE 77
 # the file's force signs, every dataset in the content checksum).
 granjam_test(test_spring_history physics physics/test_spring_history.cpp)
 granjam_test(test_tangential_damping unit unit/test_tangential_damping.cpp)
+granjam_test(test_packing_file_forces unit unit/test_packing_file_forces.cpp)
