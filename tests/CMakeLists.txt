@@ -106,3 +106,12 @@ set_tests_properties(python_install PROPERTIES LABELS python SKIP_RETURN_CODE 77
 granjam_test(test_spring_history physics physics/test_spring_history.cpp)
 granjam_test(test_tangential_damping unit unit/test_tangential_damping.cpp)
 granjam_test(test_packing_file_forces unit unit/test_packing_file_forces.cpp)
+granjam_test(test_packing_checksum_fields unit unit/test_packing_checksum_fields.cpp)
+target_include_directories(test_packing_checksum_fields PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(test_packing_checksum_fields PRIVATE ${HDF5_C_LIBRARIES})
+# The content checksum recomputed in Python (h5py, numpy) from the byte stream of docs/file-format.md.
+add_test(NAME checksum_stream
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_checksum_stream.sh
+                 $<TARGET_FILE:test_packing_checksum_fields> ${CMAKE_CURRENT_SOURCE_DIR}/python/test_checksum_stream.py
+                 ${CMAKE_SOURCE_DIR}/docs/file-format.md)
+set_tests_properties(checksum_stream PROPERTIES LABELS unit SKIP_RETURN_CODE 77 ENVIRONMENT OMP_NUM_THREADS=1)
