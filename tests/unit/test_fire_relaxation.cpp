@@ -72,6 +72,21 @@ TEST(fire_relaxation, uphill_step_stops_every_grain_and_halves_the_step) {
   EXPECT_EQ(fire.resets, 1u);
 }
 
+// Repeated uphill steps halve the step from 1 down to the floor dt_min = 0.02 dt and keep it there:
+// 1, 0.5, ..., 0.03125 after five resets, then 0.02 (not 0.015625) and 0.02 ever after.
+TEST(fire_relaxation, repeated_uphill_steps_end_at_the_minimum_step) {
+  FireRelaxation fire;
+  double expected = 1.0;
+  for (int k = 1; k <= 12; ++k) {
+    Particles<2> p = two_grains_with<2>(Vec<2>{-1.0, 0.0}, Vec<2>{1.0, 0.0});  // P = F.v < 0
+    fire.mix(p);
+    expected = std::max(0.5 * expected, 0.02);
+    EXPECT_EQ(fire.step_factor, expected) << "after " << k << " uphill steps";
+  }
+  EXPECT_EQ(fire.step_factor, FireRelaxation::kMinStepFactor);
+  EXPECT_EQ(fire.resets, 12u);
+}
+
 // Unequal grains with spins and torques: the update in mass-weighted coordinates, v' = sqrt(m) v,
 // omega' = sqrt(I) omega, F' = F / sqrt(m), T' = T / sqrt(I), written out here from the masses
 // and moments of inertia of the grains (m = 4/3 pi R^3 rho, I = 2/5 m R^2).
