@@ -172,19 +172,45 @@ if command -v mpirun >/dev/null && "$granjam" sweep --help | grep -q . && [ -n "
   done
   phase "one MPI rank killed"
   campaign mpikill mpikill
+  kills=0
   for k in 1 2; do
+    # Checkpoints written after this marker belong to a unit running in this job (an earlier
+    # job's kill leaves its checkpoints behind).
+    : >"$work/mpikill.start$k"
     "${mpi[@]}" "$granjam" sweep "$work/mpikill.toml" --quiet >/dev/null 2>&1 &
     pid=$!
-    sleep "$($python -c 'import random; print(round(random.uniform(1.0, 3.0), 2))')"
-    # One rank (the newest granjam of this campaign, a worker) killed: mpirun ends the job.
-    victim=$(pgrep -n -f "granjam sweep $work/mpikill.toml")
-    [ -n "$victim" ] && kill -KILL "$victim"
+    # Each kill lands inside a unit: once some unit of this job writes a checkpoint, after a
+    # random further delay (as for the serial kills above).
+    for _ in $(seq 600); do
+      [ -n "$(find "$work/mpikill/units" -name '*.checkpoint' -newer "$work/mpikill.start$k" 2>/dev/null)" ] && break
+      kill -0 "$pid" 2>/dev/null || break
+      sleep 0.05
+    done
+    sleep "$($python -c 'import random; print(round(random.uniform(0.0, 0.3), 2))')"
+    # One rank killed: the newest process running this granjam on this campaign (not mpirun,
+    # whose command line names it too). mpirun then ends the job.
+    victim=""
+    for p in $(pgrep -f -- "sweep $work/mpikill.toml"); do
+      [ "$(readlink "/proc/$p/exe" 2>/dev/null)" = "$(readlink -f "$granjam")" ] && victim=$p
+    done
+    if [ -n "$victim" ] && kill -KILL "$victim" 2>/dev/null; then
+      kills=$((kills + 1))
+    else
+      fail "one MPI rank killed (kill $k): no running rank of the campaign found to kill"
+    fi
     wait "$pid" 2>/dev/null
   done
+  [ "$kills" -eq 2 ] && passed=$((passed + 1))
   "${mpi[@]}" "$granjam" sweep "$work/mpikill.toml" --quiet >/dev/null 2>&1 ||
     fail "mpirun rerun after a killed rank exited $? (124: ran past ${limit} s)"
   same_as_ref "$work/mpikill" "one rank killed and rerun"
   done_once "$work/mpikill" "one rank killed and rerun"
+  # The kills did interrupt units (started more often than the 4 units).
+  $python -c '
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert sum(u["attempts"] for u in j["units"]) > 4, [(u["name"], u["attempts"]) for u in j["units"]]
+' "$out" && passed=$((passed + 1)) || fail "one MPI rank killed: no unit was interrupted by the kills"
 else
   echo "test_sweep: granjam was built without MPI: the mpirun checks are skipped"
 fi
