@@ -97,6 +97,7 @@ void require_file_creatable_in(const std::string& option, const std::filesystem:
 
 void require_writable_output(const std::string& option, const std::string& path) {
   namespace fs = std::filesystem;
+  if (path.empty()) throw InputError(option, "must name a file (got '')");
   const fs::path dir = fs::path(path).has_parent_path() ? fs::path(path).parent_path() : fs::path(".");
   std::error_code ec;
   if (path.empty() || !fs::is_directory(dir, ec))

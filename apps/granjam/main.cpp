@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
     std::cerr << "granjam: error: " << e.what() << '\n';
     return 2;
   } catch (const granjam::InputError& e) {
-    std::cerr << "granjam: error: " << e.parameter() << ": " << e.what() << '\n';
+    // An input path that is empty is the parameter of its own error: show it as ''.
+    std::cerr << "granjam: error: " << (e.parameter().empty() ? "''" : e.parameter()) << ": " << e.what() << '\n';
     return 2;
   } catch (const granjam::BlowUpError& e) {
     std::cerr << "granjam: " << e.what() << '\n';

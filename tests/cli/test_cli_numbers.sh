@@ -48,6 +48,8 @@ expect_error 2 "--threads" simulate --n 100 --threads 100000
 expect_error 2 "--normal-velocity" impact --normal-velocity 1e-300
 expect_error 2 "--normal-velocity" impact --normal-velocity 1e5
 expect_error 2 "--tangential-velocity" impact --tangential-velocity 1e8 --mu 0.5
+# An empty output path is called one (it was "directory '.' does not exist").
+expect_error 2 "--output: must name a file (got '')" pack --n 100 --pressure 1e5 -o ""
 # A mistyped subcommand is named; a directory given as a campaign file is called one.
 expect_error 2 "unknown subcommand 'pakc'" pakc --n 100
 expect_error 2 "is a directory" sweep "$work"
