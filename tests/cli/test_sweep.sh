@@ -84,6 +84,8 @@ bad underscore_flag "key 'keep_ladder' (unit mu0.3): keeps the rungs" $'[campaig
 # One value spelt two ways is one packing, not two units.
 bad same_value "same_value.toml:4: key 'mu': value 0.10 is 0.1 again" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.1, "0.10"]'
 bad same_inf "key 'mu': value Infinity is inf again" $'[campaign]\noutput = "x"\n[grid]\nmu = ["inf", "Infinity"]'
+# A bad ladder is reported at its own key (it was reported as key 'pressure', which the file lacks).
+bad ladder "ladder.toml:7: key 'ladder' (unit mu0.3): the ladder of target pressures must increase" $'[campaign]\noutput = "x"\n[grid]\nmu = [0.3]\n[pack]\njamming = true\nladder = "2e5,1e5"\nn = 150'
 expect_error 2 "missing.toml" sweep "$work/missing.toml"
 expect_error 2 "--status" sweep --status "$work"
 if ls "$work" | grep -q -v '\.toml$'; then fail "bad campaigns left $(ls "$work" | grep -v '\.toml$')"; else passed=$((passed + 1)); fi

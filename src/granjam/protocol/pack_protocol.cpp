@@ -35,12 +35,15 @@ EngineSettings engine_settings_for(const PackProtocolSettings& s, double first_t
 
 void PackProtocolSettings::validate() const {
   granjam::validate(engine_settings_for(*this, 1.0));
-  if (pressures.empty()) throw InputError("--pressure", "needs at least one target pressure");
+  // With --jamming the targets are the ladder's (--ladder, or its default): errors name it.
+  const char* option = compression_only ? "--ladder" : "--pressure";
+  if (pressures.empty()) throw InputError(option, "needs at least one target pressure");
   for (std::size_t k = 0; k < pressures.size(); ++k) {
-    require_positive("--pressure", pressures[k]);
-    require_finite("--pressure", pressures[k]);
+    require_positive(option, pressures[k]);
+    require_finite(option, pressures[k]);
     if (k > 0 && !(pressures[k] > pressures[k - 1]))
-      throw InputError("--pressure", "the ladder of target pressures must increase");
+      throw InputError(option, fmt::format("the ladder of target pressures must increase ({:g} after {:g})",
+                                           pressures[k], pressures[k - 1]));
   }
   require_positive("--inertial-number", inertial_number);
   require_positive("--controller-gain", controller_gain);
