@@ -62,6 +62,7 @@ add_library(granjam_core
   src/granjam/setup/random_gas.cpp
   src/granjam/setup/dense_packing.cpp
   src/granjam/setup/periodic_tiling.cpp
+  src/granjam/setup/box_capacity.cpp
   src/granjam/io/lammps_data.cpp
   src/granjam/io/atomic_file.cpp
   src/granjam/io/visual_formats.cpp

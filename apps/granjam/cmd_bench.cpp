@@ -22,6 +22,7 @@
 #include "granjam/io/lammps_data.hpp"
 #include "granjam/io/packing_file.hpp"
 #include "granjam/material/validate.hpp"
+#include "granjam/setup/box_capacity.hpp"
 #include "granjam/setup/dense_packing.hpp"
 #include "granjam/setup/periodic_tiling.hpp"
 #include "granjam/util/errors.hpp"
@@ -68,6 +69,38 @@ std::vector<double> standard_radii(std::size_t n) {
   return radii;
 }
 
+/// Volume fraction of the standard packing.
+template <int D>
+constexpr double standard_fraction() { return D == 3 ? 0.64 : 0.85; }
+
+/// Before any work: the standard packing's box holds the neighbour list of its builder (default
+/// skin) and of the timed runs (--skin, --tile copies per axis); setup/box_capacity.hpp.
+template <int D>
+void require_standard_box_holds_neighbour_list(const BenchOptions& o) {
+  const std::vector<double> radii = standard_radii<D>(static_cast<std::size_t>(o.n));
+  require_box_holds_neighbour_list<D>(radii, standard_fraction<D>(), std::nullopt);
+  require_box_holds_neighbour_list<D>(radii, standard_fraction<D>(), o.skin, o.tile);
+}
+
+/// A --packing's box (times --tile) must hold the neighbour list of --skin, the condition the
+/// list's build checks (VerletList::box_admits).
+template <int D>
+void require_packing_holds_neighbour_list(const BenchOptions& o, const io::LammpsData<D>& packing) {
+  const double r_max = packing.particles.max_radius();
+  Vec<D> lengths = packing.box.lengths();
+  for (int k = 0; k < D; ++k) lengths[k] *= o.tile;
+  const PeriodicBox<D> box(lengths);
+  if (VerletList<D>::box_admits(box, VerletList<D>::cutoff_for(r_max, o.skin))) return;
+  const bool skin_fails = VerletList<D>::box_admits(box, VerletList<D>::cutoff_for(r_max, default_skin(r_max)));
+  throw InputError(skin_fails ? "--skin" : "--packing",
+                   fmt::format("the box of '{}' ({:.4g} m at its narrowest{}) must exceed twice the neighbour cutoff "
+                               "2 R_max + skin = {:.4g} m: {}",
+                               *o.packing, box.min_length(), o.tile > 1 ? ", with --tile" : "",
+                               VerletList<D>::cutoff_for(r_max, o.skin),
+                               skin_fails ? fmt::format("give a --skin below {:.4g} m", 0.5 * box.min_length() - 2.0 * r_max)
+                                          : std::string("the packing has too few grains (a larger --tile helps)")));
+}
+
 /// The engine of every run: the standard material and damping, with --mu, --time-step, --skin.
 EngineSettings bench_engine_settings(const BenchOptions& o) {
   EngineSettings s;
@@ -107,7 +140,7 @@ io::LammpsData<D> standard_packing(const BenchOptions& o, std::string& source) {
   if (std::filesystem::exists(file)) return io::read_lammps_data<D>(file.string());
   std::filesystem::create_directories(dir);
   DenseCompression c;
-  c.phi_target = D == 3 ? 0.64 : 0.85;
+  c.phi_target = standard_fraction<D>();
   if (!o.quiet) std::cerr << fmt::format("bench: building the standard {}D packing of {} grains (once)\n", D, o.n);
   const auto start = std::chrono::steady_clock::now();
   const GasState<D> packed = dense_frictionless_packing<D>(
@@ -127,6 +160,7 @@ template <int D>
 std::vector<nlohmann::json> run_dim(const BenchOptions& o) {
   std::string source;
   const io::LammpsData<D> packing = standard_packing<D>(o, source);
+  if (o.packing) require_packing_holds_neighbour_list<D>(o, packing);
   std::vector<nlohmann::json> runs;
   for (int threads : o.threads) {
 #ifdef _OPENMP
@@ -222,6 +256,12 @@ void register_bench(CLI::App& app) {
       const int widest = *std::max_element(o->dims.begin(), o->dims.end());
       require_grain_count("--n", static_cast<double>(o->n) * std::pow(static_cast<double>(o->tile), widest));
       require_creatable_directory("--cache", cache_directory(*o).string());
+      for (int d : o->dims) {
+        if (d == 3)
+          require_standard_box_holds_neighbour_list<3>(*o);
+        else
+          require_standard_box_holds_neighbour_list<2>(*o);
+      }
     }
     nlohmann::json runs = nlohmann::json::array();
     for (int d : o->dims)

@@ -16,6 +16,7 @@
 #include "granjam/io/packing_file.hpp"
 #include "granjam/material/validate.hpp"
 #include "granjam/protocol/pack_run.hpp"
+#include "granjam/setup/box_capacity.hpp"
 #include "granjam/setup/random_gas.hpp"
 #include "granjam/util/errors.hpp"
 
@@ -59,6 +60,8 @@ void run(const SimulateOptions& o) {
   require_grain_count("--n", static_cast<double>(o.n));
   if (o.time_step) require_step_within_rayleigh_time("--time-step", *o.time_step, material, o.radius);
   const auto n = static_cast<std::size_t>(o.n);
+  // The box is narrowest at the denser end of the compression (or expansion).
+  require_box_holds_neighbour_list<D>(std::vector<double>(n, o.radius), std::max(o.phi_init, o.phi_final), std::nullopt);
   GasState<D> gas = random_gas<D>(n, o.radius, material.density, o.phi_init, o.seed);
   std::mt19937_64 rng(o.seed ^ 0x9E3779B97F4A7C15ull);
   randomize_velocities(gas.particles, o.speed, rng);

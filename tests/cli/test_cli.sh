@@ -162,6 +162,7 @@ else
   fail "bench --packing on a packing file: $(cat "$err") $(head -c 300 "$out")"
 fi
 expect_error 2 "is a 2D packing file" bench --dim 3 --packing "$cache/s.h5" --steps 10
+expect_error 2 "--skin: the box of" bench --dim 2 --packing "$cache/s.h5" --steps 10 --skin 1  # was 'box: box length ...'
 # info: the contact network of a packing file, as JSON (2D, mu = 0.3 from the file) and as text.
 if "$granjam" simulate --dim 2 --n 300 --steps 3000 --phi-init 0.4 --phi-final 0.8 --quiet -o "$cache/d2.h5" >/dev/null 2>"$err" &&
   "$granjam" info "$cache/d2.h5" --json >"$out" 2>>"$err" &&
@@ -366,6 +367,15 @@ expect_error 2 "--python" reproduce --out "$work/r" --python /tmp
 expect_error 2 "--skin" bench --dim 2 --n 50 --steps 10 --cache "$work/cache" --skin 0
 expect_error 2 "--time-step" bench --dim 2 --n 50 --steps 10 --cache "$work/cache" --time-step nan
 expect_error 2 "--packing" bench --dim 3 --packing "$work" --steps 10
+# A box too narrow for the neighbour list (VerletList::box_admits, skin included) is refused before
+# any work: pack --check passed it and the run failed after the gas ('box: box length ...'), simulate
+# and bench built their grains first (bench its standard packing: seconds to minutes).
+expect_error 2 "--skin: a skin of 1 m" pack --n 200 --pressure 1e4 --skin 1 --check -o "$work/p.h5"
+expect_error 2 "--skin: a skin of 1 m" pack --n 200 --pressure 1e4 --skin 1 -o "$work/p.h5"
+expect_error 2 "--n: 10 grains are too few" pack --n 10 --pressure 1e4 --check -o "$work/p.h5"
+expect_error 2 "--n: 2 grains are too few" simulate --n 2 --quiet
+expect_error 2 "--skin: a skin of 1 m" bench --dim 3 --n 400 --skin 1 --steps 10 --cache "$work/cache"
+expect_error 2 "--n: 4 grains are too few" bench --dim 2 --n 4 --steps 10 --cache "$work/cache"
 expect_error 2 "--steps-per-contact" impact --steps-per-contact 1e12                          # ran for ever
 if [ -n "$(ls "$work")" ]; then fail "bad input left files: $(ls "$work")"; else passed=$((passed + 1)); fi
 # --checkpoint on the --output path: the run wrote the packing, then removed it as its checkpoint.

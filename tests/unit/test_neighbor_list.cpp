@@ -28,6 +28,7 @@
 #include "granjam/dynamics/observables.hpp"
 #include "granjam/dynamics/time_step_advisor.hpp"
 #include "granjam/neighbor/verlet_list.hpp"
+#include "granjam/setup/box_capacity.hpp"
 #include "granjam/setup/random_gas.hpp"
 #include "granjam/util/errors.hpp"
 
@@ -262,6 +263,46 @@ TYPED_TEST(NeighborListTest, RejectsBoxShorterThanTwiceTheCutoff) {
   const Cloud<D> c = make_cloud_in_box<D>(10, 0.5, uniform_lengths<D>(1.9 * (2.0 * kRadius + skin)), 1);
   VerletList<D> list;
   EXPECT_THROW(list.build(c.position, c.radius, c.box, skin), InputError);
+  try {
+    list.build(c.position, c.radius, c.box, skin);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.parameter(), "--n");  // it named 'box', which no command has
+  }
+}
+
+// The commands' check before any work (setup/box_capacity.hpp) passes exactly when the list's
+// build accepts the box: over grain counts on both sides of the limit, and skins too large.
+TYPED_TEST(NeighborListTest, BoxCapacityCheckAgreesWithTheBuild) {
+  constexpr int D = TypeParam::value;
+  const double phi = 0.3;
+  for (const double skin : {0.2 * kRadius, 2.0 * kRadius})
+    for (std::size_t n = 3; n < 120; ++n) {
+      SCOPED_TRACE(::testing::Message() << "n=" << n << " skin=" << skin);
+      const std::vector<double> radii(n, kRadius);
+      const GasState<D> gas = random_gas<D>(radii, 2500.0, phi, 7);
+      bool built = true;
+      try {
+        VerletList<D> list;
+        list.build(gas.particles.position, gas.particles.radius, gas.box, skin);
+      } catch (const InputError&) {
+        built = false;
+      }
+      const auto admits = [&](const std::optional<double>& s) {
+        try {
+          require_box_holds_neighbour_list<D>(radii, phi, s);
+          return std::string();
+        } catch (const InputError& e) {
+          return e.parameter();
+        }
+      };
+      const std::string refused = admits(skin);
+      const bool admitted = refused.empty();
+      // --skin where the default skin would have fitted, --n where no skin would.
+      if (!admitted) {
+        EXPECT_EQ(refused, admits(std::nullopt).empty() ? "--skin" : "--n");
+      }
+      EXPECT_EQ(admitted, built);
+    }
 }
 
 // Pairs that are close only through the periodic images (across a face, and across the corner

@@ -11,6 +11,7 @@
 #include "granjam/io/binary_stream.hpp"
 #include "granjam/material/validate.hpp"
 #include "granjam/neighbor/spatial_order.hpp"
+#include "granjam/setup/box_capacity.hpp"
 #include "granjam/util/errors.hpp"
 #include "granjam/util/memory.hpp"
 #include "granjam/util/parallel.hpp"
@@ -47,7 +48,7 @@ Engine<D>::Engine(const EngineSettings& settings, const PeriodicBox<D>& box, Par
   }
   for (const Wall& w : walls_)
     if (w.axis < 0 || w.axis >= D || (w.side != 1 && w.side != -1)) throw InputError("wall", "axis or side out of range");
-  if (!settings_.skin) settings_.skin = 0.2 * particles_.max_radius();
+  if (!settings_.skin) settings_.skin = default_skin(particles_.max_radius());
 
   const double alpha = settings_.damping_coefficient ? *settings_.damping_coefficient
                                                      : damping_from_restitution(settings_.restitution);
@@ -110,7 +111,7 @@ void Engine<D>::rebuild_neighbors() {
   // Grains reordered by cell for cache locality; new_place[old grain] is its new index.
   std::vector<std::uint32_t> new_place;
   if (n >= kSpatialSortThreshold) {
-    const auto order = spatial_order(particles_.position, box_, 2.0 * particles_.max_radius() + *settings_.skin);
+    const auto order = spatial_order(particles_.position, box_, VerletList<D>::cutoff_for(particles_.max_radius(), *settings_.skin));
     new_place.resize(n);
     for (std::size_t k = 0; k < n; ++k) new_place[order[k]] = static_cast<std::uint32_t>(k);
     particles_.permute(order);

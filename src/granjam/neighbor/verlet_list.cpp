@@ -102,10 +102,12 @@ void VerletList<D>::build(const std::vector<Vec<D>>& position, const std::vector
                           const PeriodicBox<D>& box, double skin) {
   const double r_max = radius.empty() ? 0.0 : *std::max_element(radius.begin(), radius.end());
   contact_range_ = 2.0 * r_max;
-  cutoff_ = contact_range_ + skin;
+  cutoff_ = cutoff_for(r_max, skin);
+  // The commands check this before any work (setup/box_capacity.hpp); the grain count is what
+  // sets the box, hence --n.
   if (!box_admits(box, cutoff_))
-    throw InputError("box", fmt::format("box length {} must exceed twice the neighbour cutoff {} (2 R_max + skin); "
-                                        "use more grains or a smaller skin",
+    throw InputError("--n", fmt::format("the box length {:.4g} m must exceed twice the neighbour cutoff {:.4g} m "
+                                        "(2 R_max + skin): use more grains (--n) or a smaller --skin",
                                         box.min_length(), cutoff_));
   const std::size_t n = position.size();
   const CandidateFinder<D> finder(position, box, cutoff_);

@@ -22,6 +22,8 @@ class VerletList {
   /// Whether a box can hold a list of this cutoff: every box length above twice the cutoff, so
   /// that each pair in range has one image in range (build() refuses other boxes).
   static bool box_admits(const PeriodicBox<D>& box, double cutoff) { return box.min_length() > 2.0 * cutoff; }
+  /// The list's cutoff: pairs within the contact range 2 R_max plus the skin.
+  static double cutoff_for(double max_radius, double skin) { return 2.0 * max_radius + skin; }
 
   /// Builds the list of all pairs with minimum-image distance below 2 R_max + skin.
   void build(const std::vector<Vec<D>>& position, const std::vector<double>& radius, const PeriodicBox<D>& box,

@@ -10,6 +10,7 @@
 #include "granjam/dynamics/time_step_advisor.hpp"
 #include "granjam/material/validate.hpp"
 #include "granjam/protocol/frictionless_gas.hpp"
+#include "granjam/setup/box_capacity.hpp"
 #include "granjam/util/errors.hpp"
 
 namespace granjam {
@@ -18,6 +19,21 @@ double default_phi_init(int dim) { return dim == 3 ? 0.55 : 0.75; }
 double max_phi_init(int dim) { return dim == 3 ? 0.74 : 0.9; }
 
 double PackOptions::initial_fraction() const { return phi_init.value_or(default_phi_init(dim)); }
+
+namespace {
+
+/// The box must hold the neighbour list (with --skin) up to the densest state of the run: the
+/// box at max_phi_init, and 5 % narrower still for the overlaps of a packing under pressure.
+void require_pack_box_holds_neighbour_list(const PackOptions& o) {
+  const std::vector<double> radii = grain_radii(static_cast<std::size_t>(o.n), o.sizes, o.seed);
+  const double densest = max_phi_init(o.dim) * std::pow(1.05, o.dim);
+  if (o.dim == 3)
+    require_box_holds_neighbour_list<3>(radii, densest, o.skin);
+  else
+    require_box_holds_neighbour_list<2>(radii, densest, o.skin);
+}
+
+}  // namespace
 
 PackProtocolSettings validated_pack_settings(const PackOptions& o) {
   if (o.dim != 2 && o.dim != 3) throw InputError("--dim", fmt::format("must be 2 or 3 (got {})", o.dim));
@@ -76,13 +92,7 @@ PackProtocolSettings validated_pack_settings(const PackOptions& o) {
   if (o.time_step)
     require_step_within_rayleigh_time("--time-step", *o.time_step, m, o.sizes.radius * (1.0 - o.sizes.polydispersity));
 
-  // The box must stay wider than two neighbour cutoffs (2.2 R_max each) up to the densest state.
-  const double r_max = o.sizes.radius * std::max(o.sizes.size_ratio, 1.0 + o.sizes.polydispersity);
-  const double grain = o.dim == 3 ? grain_volume<3>(r_max) : grain_volume<2>(r_max);
-  const double densest_length = std::pow(static_cast<double>(o.n) * grain / max_phi_init(o.dim), 1.0 / o.dim);
-  if (!(densest_length > 4.4 * r_max * 1.05))
-    throw InputError("--n", fmt::format("{} grains are too few for a periodic box (need about {} or more)", o.n,
-                                        o.dim == 3 ? 100 : 20));
+  require_pack_box_holds_neighbour_list(o);
   return s;
 }
 
