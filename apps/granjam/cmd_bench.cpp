@@ -110,6 +110,7 @@ EngineSettings bench_engine_settings(const BenchOptions& o) {
   s.tangential_damping_factor = 1.0;
   s.time_step = o.time_step;
   s.skin = o.skin;
+  s.blow_up_advice = "give a smaller --time-step";
   return s;
 }
 

@@ -82,6 +82,7 @@ void run(const SimulateOptions& o) {
   settings.restitution = o.restitution;
   settings.time_step = dt;
   settings.background_damping = o.background_damping;
+  settings.blow_up_advice = "give a smaller --time-step, a lower --speed or more --steps (a slower compression)";
   Engine<D> engine(settings, gas.box, std::move(gas.particles));
 
   const auto start = std::chrono::steady_clock::now();

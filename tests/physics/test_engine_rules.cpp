@@ -181,14 +181,24 @@ TEST(BlowUp, RunawayOverlapStopsNamingTheStep) {
   randomize_velocities(gas.particles, 1.0, rng);
   EngineSettings s;
   s.time_step = 2e-6;  // far beyond the advisor's 1e-8
-  Engine<3> e(s, gas.box, std::move(gas.particles));
-  try {
-    e.run(1000);
-    FAIL() << "no blow-up detected";
-  } catch (const BlowUpError& err) {
-    const std::string what = err.what();
-    EXPECT_NE(what.find("step"), std::string::npos) << what;
-    EXPECT_NE(what.find("--time-step"), std::string::npos) << what;
+  // The advice is the caller's (granjam impact has no --time-step, and the message had told
+  // every command to reduce it); without one, it names no option.
+  for (const std::string advice : {"give a smaller --time-step", ""}) {
+    EngineSettings with = s;
+    if (!advice.empty()) with.blow_up_advice = advice;
+    Engine<3> e(with, gas.box, gas.particles);
+    try {
+      e.run(1000);
+      FAIL() << "no blow-up detected";
+    } catch (const BlowUpError& err) {
+      const std::string what = err.what();
+      EXPECT_NE(what.find("step"), std::string::npos) << what;
+      EXPECT_NE(what.find("time step 2e-06 s"), std::string::npos) << what;
+      if (advice.empty())
+        EXPECT_EQ(what.find("--"), std::string::npos) << what;
+      else
+        EXPECT_NE(what.find(advice), std::string::npos) << what;
+    }
   }
 }
 

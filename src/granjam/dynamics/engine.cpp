@@ -85,6 +85,11 @@ void Engine<D>::rebuild_and_refresh() {
 }
 
 template <int D>
+std::string Engine<D>::blow_up_hint() const {
+  return fmt::format("{} (time step {:.3g} s)", settings_.blow_up_advice, settings_.time_step);
+}
+
+template <int D>
 bool Engine<D>::list_needs_rebuild() const {
   // The skip is exact: the bound is at least d_max, so a skipped check would have said no.
   if (box_.lengths() == bound_lengths_ && 2.0 * displacement_bound_ < neighbors_.rebuild_margin(box_)) return false;
@@ -95,8 +100,7 @@ bool Engine<D>::list_needs_rebuild() const {
     bound_lengths_ = box_.lengths();
     return false;
   } catch (const BlowUpError& e) {  // the list does not know the step
-    throw BlowUpError(fmt::format("blow-up at step {}: {}; reduce --time-step (now {:.3g} s)", step_, e.what(),
-                                  settings_.time_step));
+    throw BlowUpError(fmt::format("blow-up at step {}: {}; {}", step_, e.what(), blow_up_hint()));
   }
 }
 
@@ -202,12 +206,10 @@ void Engine<D>::compute_forces(double history_dt, double half_kick) {
       const double ratio = contacts_.overlap[s] / std::fmin(radius[i], radius[j]);
       if (!(ratio < overlap_limit))
         throw BlowUpError(fmt::format(
-            "blow-up at step {}: grains {} and {} overlap by {:.3g} of the smaller radius (limit {}); "
-            "reduce --time-step (now {:.3g} s) or the loading rate",
-            step_, particles_.id[i], particles_.id[j], ratio, overlap_limit, settings_.time_step));
+            "blow-up at step {}: grains {} and {} overlap by {:.3g} of the smaller radius (limit {}); {}", step_,
+            particles_.id[i], particles_.id[j], ratio, overlap_limit, blow_up_hint()));
     }
-    throw BlowUpError(fmt::format("blow-up at step {}: a grain position became NaN; reduce --time-step (now {:.3g} s)",
-                                  step_, settings_.time_step));
+    throw BlowUpError(fmt::format("blow-up at step {}: a grain position became NaN; {}", step_, blow_up_hint()));
   }
 
   // 2. Each grain gathers its slots in slot order, then its wall contacts and damping
@@ -221,9 +223,8 @@ void Engine<D>::compute_forces(double history_dt, double half_kick) {
   }
   gather_split_.update();
   if (wall_runaway)
-    throw BlowUpError(fmt::format("blow-up at step {}: a grain overlaps a wall by more than {} of its radius; "
-                                  "reduce --time-step (now {:.3g} s)",
-                                  step_, overlap_limit, settings_.time_step));
+    throw BlowUpError(fmt::format("blow-up at step {}: a grain overlaps a wall by more than {} of its radius; {}",
+                                  step_, overlap_limit, blow_up_hint()));
 }
 
 template <int D>

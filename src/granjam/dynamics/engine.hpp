@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "granjam/contact/hertz_mindlin.hpp"
@@ -37,6 +38,9 @@ struct EngineSettings {
   std::optional<double> skin;        ///< Verlet skin [m]; default 0.2 R_max
   double background_damping = 0.0;   ///< rate gamma_b [1/s] of F = -gamma_b m c, T = -gamma_b I omega
   double max_overlap_fraction = 0.1; ///< blow-up limit on delta / min(R_i, R_j)
+  /// What a blow-up message advises, in the caller's options (granjam impact has no --time-step);
+  /// the message adds the time step in use. Not part of the state.
+  std::string blow_up_advice = "the loading is too fast, or the time step too long, for these contacts";
 };
 
 /// Throws InputError naming the offending option.
@@ -114,6 +118,8 @@ class Engine {
 
  private:
   void rebuild_neighbors();
+  /// The end of every blow-up message: the caller's advice and the time step in use.
+  std::string blow_up_hint() const;
   /// VerletList::needs_rebuild, with the step named in a blow-up; skipped while the displacement
   /// bound shows that no grain can have moved far enough (the same answer, without the pass).
   bool list_needs_rebuild() const;

@@ -98,6 +98,9 @@ ImpactResult run_impact(const ImpactSetup& s) {
   settings.restitution = s.restitution;
   settings.time_step = out.time_step;
   settings.max_overlap_fraction = kMaxImpactOverlap;
+  // The overlap of a resolved collision is Hertz's, delta_0 ~ v^(4/5) (models.md), whatever the
+  // step: only the speed brings it back within the limit.
+  settings.blow_up_advice = "lower --normal-velocity (the Hertz overlap grows as v^(4/5))";
   Engine<D> engine(settings, box, std::move(p), walls);
 
   auto overlap = [&] {
