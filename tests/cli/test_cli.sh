@@ -377,6 +377,29 @@ expect_error 2 "--n: 2 grains are too few" simulate --n 2 --quiet
 expect_error 2 "--skin: a skin of 1 m" bench --dim 3 --n 400 --skin 1 --steps 10 --cache "$work/cache"
 expect_error 2 "--n: 4 grains are too few" bench --dim 2 --n 4 --steps 10 --cache "$work/cache"
 expect_error 2 "--steps-per-contact" impact --steps-per-contact 1e12                          # ran for ever
+# Targets whose Hertz overlap would pass the blow-up limit are refused up front (docs/protocol.md,
+# "Pressure bound"); they passed --check and blew up (exit 3) advising 'reduce --time-step'.
+expect_error 2 "--pressure: 1e+300 Pa is more than the grains can bear" pack --n 200 --pressure 1e300 -o "$work/p.h5"
+expect_error 2 "--pressure: 2e+04 N/m is more than" pack --dim 2 --n 100 --pressure 2e4 --inertial-number 1e-3 -o "$work/p.h5"
+expect_error 2 "--ladder: 1e+05 N/m is more than" pack --dim 2 --n 100 --jamming --ladder 1,10,1e5 -o "$work/p.h5"
+# The paper's and the project's pressures pass: 500 and 1500 kPa, 1 MPa at E = 70 GPa, the 2D ladder.
+for p in 500e3 1500e3; do
+  if "$granjam" pack --n 200 --pressure "$p" --check -o "$work/p.h5" 2>"$err"; then passed=$((passed + 1)); else fail "pack --pressure $p --check: $(cat "$err")"; fi
+done
+if "$granjam" pack --n 200 --pressure 1e6 --youngs-modulus 70e9 --check -o "$work/p.h5" 2>"$err" &&
+  "$granjam" pack --dim 2 --n 100 --jamming --ladder 1.09,3.63,10.9,36.3 --check -o "$work/p.h5" 2>>"$err"; then
+  passed=$((passed + 1))
+else
+  fail "pack --check of the project's pressures: $(cat "$err")"
+fi
+expect_error 2 "--inertial-number: must be at most 0.1" pack --n 200 --pressure 1e4 --inertial-number 1e300 -o "$work/p.h5"  # blamed --time-step
+# A blow-up advises the command's own options: impact has no --time-step.
+"$granjam" impact --normal-velocity 1000 >"$out" 2>"$err"
+if [ $? -eq 3 ] && grep -q -- "--normal-velocity" "$err" && ! grep -q -- "--time-step" "$err"; then
+  passed=$((passed + 1))
+else
+  fail "impact blow-up advice: $(cat "$err")"
+fi
 if [ -n "$(ls "$work")" ]; then fail "bad input left files: $(ls "$work")"; else passed=$((passed + 1)); fi
 # --checkpoint on the --output path: the run wrote the packing, then removed it as its checkpoint.
 echo "a file to keep" >"$work/keep.h5"

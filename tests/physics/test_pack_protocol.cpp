@@ -561,9 +561,21 @@ TEST(pack_protocol_settings, bad_values_name_their_option) {
   bad = s;
   bad.pressures = {2e5, 1e5};
   expect_option(bad, "--pressure");
+  // Under --jamming the targets are the ladder's: --ladder 2,1 and 1,nan had named --pressure.
+  bad.compression_only = true;
+  expect_option(bad, "--ladder");
+  bad.pressures = {1e5, std::nan("")};
+  expect_option(bad, "--ladder");
   bad = s;
   bad.inertial_number = 0.0;
   expect_option(bad, "--inertial-number");
+  // 1e300 had made the time step 0 and been blamed on --time-step.
+  for (const double too_fast : {0.2, 1e300}) {
+    bad.inertial_number = too_fast;
+    expect_option(bad, "--inertial-number");
+  }
+  bad.inertial_number = kMaxInertialNumber;
+  EXPECT_NO_THROW(bad.validate());
   bad = s;
   bad.check_interval = 75;
   expect_option(bad, "--check-interval");
@@ -575,6 +587,59 @@ TEST(pack_protocol_settings, bad_values_name_their_option) {
   expect_option(bad, "--time-step");
   bad.time_step = std::numeric_limits<double>::infinity();
   expect_option(bad, "--time-step");
+}
+
+// The pressure bound (docs/protocol.md, "Pressure bound"): targets whose Hertz overlap would pass
+// the blow-up limit are refused naming their option, before any work; the pressures the project
+// uses pass. --pressure 1e300 and 2D 2e4 N/m had passed and blown up.
+TEST(pack_protocol_settings, target_pressures_stay_within_the_overlap_bound) {
+  PackOptions o;
+  o.material = Material::glass();
+  o.n = 200;
+  const auto refused_as = [](const PackOptions& opts) {
+    try {
+      (void)validated_pack_settings(opts);
+      return std::string();
+    } catch (const InputError& e) {
+      return e.parameter();
+    }
+  };
+  // The bound in closed form: <delta>/R = 0.05 at p_hat = 0.05^1.5 x 2.2 / (3 sqrt(2) pi) = 1.84e-3.
+  const double blow_up = EngineSettings{}.max_overlap_fraction;
+  EXPECT_NEAR(max_target_pressure(o, blow_up) / pressure_scale(o), 1.8446e-3, 1e-6);
+  EXPECT_NEAR(mean_hertz_overlap(max_target_pressure(o, blow_up) / pressure_scale(o)), 0.5 * blow_up, 1e-12);
+  for (const double p : {500e3, 1500e3, 6e7}) {
+    o.pressure = p;
+    EXPECT_EQ(refused_as(o), "") << p;
+  }
+  for (const double p : {7e7, 1e300}) {
+    o.pressure = p;
+    EXPECT_EQ(refused_as(o), "--pressure") << p;
+  }
+  PackOptions lammps = o;  // the LAMMPS comparison: 1 MPa at E = 70 GPa
+  lammps.material = Material{70e9, 0.2, 2500.0};
+  lammps.pressure = 1e6;
+  EXPECT_EQ(refused_as(lammps), "");
+  PackOptions two = o;
+  two.dim = 2;
+  two.n = 100;
+  two.pressure = 2e4;
+  EXPECT_EQ(refused_as(two), "--pressure");
+  two.pressure = 6e3;  // static at N = 100 (largest overlap 0.073 R)
+  EXPECT_EQ(refused_as(two), "");
+  PackOptions jam = o;
+  jam.pressure.reset();
+  jam.jamming = true;
+  for (const int dim : {2, 3}) {
+    jam.dim = dim;
+    jam.ladder.clear();  // the default ladder, up to 1e-5 E* (d)
+    EXPECT_EQ(refused_as(jam), "") << dim;
+  }
+  jam.dim = 2;
+  jam.ladder = {1.09, 3.63, 10.9, 36.3};  // the project's 2D ladder [N/m]
+  EXPECT_EQ(refused_as(jam), "");
+  jam.ladder = {1.0, 10.0, 1e5};
+  EXPECT_EQ(refused_as(jam), "--ladder");
 }
 
 }  // namespace

@@ -46,6 +46,11 @@ void PackProtocolSettings::validate() const {
                                            pressures[k], pressures[k - 1]));
   }
   require_positive("--inertial-number", inertial_number);
+  if (!(inertial_number <= kMaxInertialNumber))
+    throw InputError("--inertial-number",
+                     fmt::format("must be at most {} (got {:g}): the compression is quasi-static only for I << 1, "
+                                 "and above I ~ 0.1 dense flows turn collisional (GDR MiDi 2004)",
+                                 kMaxInertialNumber, inertial_number));
   require_positive("--controller-gain", controller_gain);
   if (!(controller_floor >= 0.0 && controller_floor <= 1.0))
     throw InputError("--controller-floor", fmt::format("must lie in [0, 1] (got {})", controller_floor));

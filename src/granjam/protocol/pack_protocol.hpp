@@ -24,6 +24,12 @@ namespace granjam {
 /// friction; dynamics/fire_relaxation.hpp).
 enum class RelaxationMethod : std::uint8_t { damped = 0, fire = 1 };
 
+/// Largest --inertial-number: the protocol compresses quasi-statically (I << 1; the default is
+/// 1e-4); above about 0.1 a dense flow is no longer quasi-static (GDR MiDi, Eur. Phys. J. E 14,
+/// 341 (2004)), and at N = 200 runs at I = 0.1 to 1 had not settled after 5 minutes (those at
+/// 1e-3 in seconds). 1e300 had made the time step 0.
+inline constexpr double kMaxInertialNumber = 0.1;
+
 struct PackProtocolSettings {
   EngineSettings engine;                ///< material, mu, restitution (time step and damping are set by the protocol)
   std::vector<double> pressures;        ///< the ladder, increasing [Pa; N/m in 2D]

@@ -20,7 +20,37 @@ double max_phi_init(int dim) { return dim == 3 ? 0.74 : 0.9; }
 
 double PackOptions::initial_fraction() const { return phi_init.value_or(default_phi_init(dim)); }
 
+double mean_hertz_overlap(double reduced_pressure) {
+  return std::pow(3.0 * std::sqrt(2.0) * M_PI * reduced_pressure / kLoosestContactsTimesFraction, 2.0 / 3.0);
+}
+
+double pressure_scale(const PackOptions& o) {
+  const double youngs = effective_moduli(o.material, o.material).youngs;
+  return o.dim == 2 ? youngs * 2.0 * o.sizes.radius * (1.0 - o.sizes.polydispersity) : youngs;
+}
+
+double max_target_pressure(const PackOptions& o, double blow_up_overlap) {
+  // mean_hertz_overlap inverted: p_hat = (delta / R)^(3/2) z phi / (3 sqrt(2) pi).
+  const double overlap = kMeanOverlapShareOfBlowUp * blow_up_overlap;
+  return std::pow(overlap, 1.5) * kLoosestContactsTimesFraction / (3.0 * std::sqrt(2.0) * M_PI) * pressure_scale(o);
+}
+
 namespace {
+
+/// Every target within max_target_pressure: beyond it the contacts would overlap past the
+/// engine's blow-up limit (docs/protocol.md, "Pressure bound"), and the run blew up after the gas.
+void require_pressures_within_overlap_bound(const PackOptions& o, const PackProtocolSettings& s) {
+  const double limit = s.engine.max_overlap_fraction;
+  const double p_max = max_target_pressure(o, limit);
+  for (double p : s.pressures)
+    if (!(p <= p_max))
+      throw InputError(o.jamming ? "--ladder" : "--pressure",
+                       fmt::format("{:.4g} {} is more than the grains can bear: its mean Hertz overlap would be "
+                                   "about {:.3g} R, above {} R, half the blow-up limit {} R (docs/protocol.md, "
+                                   "\"Pressure bound\"); the largest target here is {:.4g} {}",
+                                   p, o.pressure_unit(), mean_hertz_overlap(p / pressure_scale(o)),
+                                   kMeanOverlapShareOfBlowUp * limit, limit, p_max, o.pressure_unit()));
+}
 
 /// The box must hold the neighbour list (with --skin) up to the densest state of the run: the
 /// box at max_phi_init, and 5 % narrower still for the overlaps of a packing under pressure.
@@ -57,6 +87,7 @@ PackProtocolSettings validated_pack_settings(const PackOptions& o) {
   s.engine.restitution = o.restitution;
   s.engine.damping_coefficient = o.damping_coefficient;
   s.engine.skin = o.skin;
+  s.engine.blow_up_advice = "compress more gently (a lower --inertial-number) or give a smaller --time-step";
   if (o.pressure) {
     require_positive("--pressure", *o.pressure);
     s.pressures = {*o.pressure};
@@ -89,6 +120,7 @@ PackProtocolSettings validated_pack_settings(const PackOptions& o) {
   s.gas_origin = fmt::format("--n {} --seed {} --phi-init {:.17g} --radius {:.17g} --size-ratio {:.17g} --polydispersity {:.17g}",
                              o.n, o.seed, phi, o.sizes.radius, o.sizes.size_ratio, o.sizes.polydispersity);
   s.validate();
+  require_pressures_within_overlap_bound(o, s);
   if (o.time_step)
     require_step_within_rayleigh_time("--time-step", *o.time_step, m, o.sizes.radius * (1.0 - o.sizes.polydispersity));
 

@@ -61,6 +61,25 @@ inline const std::vector<double> kDefaultJammingLadder = {3e-7, 1e-6, 3e-6, 1e-5
 double default_phi_init(int dim);
 double max_phi_init(int dim);
 
+/// z phi of the loosest frictional packings the bound below assumes: z = D + 1 (isostatic with
+/// friction) at phi = 0.55 in 3D (4 x 0.55) and 0.75 in 2D (3 x 0.75), rounded down.
+inline constexpr double kLoosestContactsTimesFraction = 2.2;
+/// The target pressures' mean Hertz overlap may be at most this fraction of the engine's blow-up
+/// overlap (EngineSettings::max_overlap_fraction): the largest overlaps of a packing are about
+/// twice the mean (docs/protocol.md, "Pressure bound").
+inline constexpr double kMeanOverlapShareOfBlowUp = 0.5;
+
+/// The mean Hertz overlap over R of equal grains at reduced pressure p_hat = p / E* (3D) or
+/// p / (E* d) (2D) (docs/protocol.md, "Pressure bound"): from Love-Weber, p = z phi <F_n> / (pi d^2)
+/// in 3D and z phi <F_n> / (pi d) in 2D, and Hertz, F = 4/3 E* sqrt(R/2) delta^(3/2),
+///   delta / R = (3 sqrt(2) pi p_hat / (z phi))^(2/3),  at z phi = kLoosestContactsTimesFraction.
+double mean_hertz_overlap(double reduced_pressure);
+/// The scale of the reduced pressure: E* in 3D, E* d in 2D with d the smallest diameter [Pa; N/m].
+double pressure_scale(const PackOptions& o);
+/// The largest target pressure the options admit [Pa; N/m in 2D]: mean_hertz_overlap at
+/// kMeanOverlapShareOfBlowUp of `blow_up_overlap`.
+double max_target_pressure(const PackOptions& o, double blow_up_overlap);
+
 /// Every check of the options that can fail before work starts (files aside); throws InputError
 /// naming the option as the CLI spells it ("--phi-init"). Returns the protocol settings.
 PackProtocolSettings validated_pack_settings(const PackOptions& o);
