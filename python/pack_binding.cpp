@@ -278,6 +278,8 @@ std::shared_ptr<PyPacking> run(const PackCall& c, const PackProtocolSettings& s)
       result = run_pack(*protocol, c.o, s, hooks);
     } catch (const PythonErrorPending&) {
       pending = true;
+    } catch (const InputError& e) {  // a gas that cannot be made at phi_init
+      throw InputError(keyword_of(e.parameter()), keywords_in(e.what()));
     }
   }
   if (pending) throw py::error_already_set();

@@ -405,6 +405,10 @@ if [ -n "$(ls "$work")" ]; then fail "bad input left files: $(ls "$work")"; else
 echo "a file to keep" >"$work/keep.h5"
 expect_error 2 "--checkpoint" pack --n 300 --pressure 1e5 --quiet -o "$work/keep.h5" --checkpoint "$work/keep.h5"
 if [ "$(cat "$work/keep.h5")" = "a file to keep" ]; then passed=$((passed + 1)); else fail "pack clobbered $work/keep.h5"; fi
+# A gas that cannot be made (3D phi_init 0.7399, far above jamming) is bad input naming --phi-init,
+# as simulate's random addition says; it blew up in the gas's relaxation (exit 3).
+expect_error 2 "--phi-init: the frictionless gas at phi 0.7399 could not be made" pack --n 100 --pressure 1e4 --phi-init 0.7399 --quiet -o "$work/keep.h5"
+if [ "$(cat "$work/keep.h5")" = "a file to keep" ] && [ "$(ls "$work" | grep -c keep)" -eq 1 ]; then passed=$((passed + 1)); else fail "pack at phi_init 0.7399 touched $work/keep.h5: $(ls "$work")"; fi
 # A binary file read as a LAMMPS data file: one printable line, not the file's raw bytes.
 head -c 4000 /dev/urandom | tr -d '\n' >"$work/noise.data"
 expect_error 2 "noise.data" export "$work/noise.data" -o "$work/x.xyz" --format xyz

@@ -32,6 +32,9 @@ GasState<D> frictionless_gas(const std::vector<double>& radii, const Material& m
   s.restitution = 0.5;
   s.time_step = dt;
   s.background_damping = 0.01 / dt;  // overdamped: a push-off, not a collision dynamics
+  // Overdamped and slow, the gas blows up only where phi_init leaves no room: far above
+  // frictionless jamming the overlaps themselves pass the limit.
+  s.blow_up_advice = "phi_init is too far above frictionless jamming for the grains' overlaps";
   Engine<D> engine(s, gas.box, std::move(gas.particles));
   engine.run(compression_steps);
   engine.box().set_strain_rate(Vec<D>{});

@@ -248,7 +248,17 @@ std::unique_ptr<PackProtocol<D>> start_pack(const PackOptions& o, const PackProt
   if (say) say(fmt::format("{} grains, frictionless gas at phi {:.4g}", o.n, o.initial_fraction()));
   const auto radii = grain_radii(static_cast<std::size_t>(o.n), o.sizes, o.seed);
   GasReport gas_report;
-  const GasState<D> gas = frictionless_gas<D>(radii, o.material, o.initial_fraction(), o.seed, gas_report);
+  GasState<D> gas;
+  try {
+    gas = frictionless_gas<D>(radii, o.material, o.initial_fraction(), o.seed, gas_report);
+  } catch (const BlowUpError& e) {
+    // Far above jamming the gas cannot be made (3D 0.7399 blew up in its relaxation): bad input,
+    // as simulate's random addition says when it cannot place the grains. Nothing is written yet.
+    throw InputError("--phi-init",
+                     fmt::format("the frictionless gas at phi {} could not be made ({}); give a smaller --phi-init "
+                                 "(frictionless jamming is near {} in {}D)",
+                                 o.initial_fraction(), e.what(), o.dim == 3 ? 0.64 : 0.84, o.dim));
+  }
   if (!gas_report.overlaps_removed && say)
     say(fmt::format("warning: the gas keeps overlaps of {:.3g} R_min: phi_init is above frictionless jamming",
                     gas_report.max_overlap));
