@@ -21,30 +21,18 @@
 #include <utility>
 
 #include "granjam/dynamics/engine.hpp"
-#include "granjam/dynamics/time_step_advisor.hpp"
-#include "granjam/setup/random_gas.hpp"
+#include "support/compressed_engine.hpp"
 
 namespace granjam {
 namespace {
 
-constexpr double kRadius = 50e-6;
 constexpr double kFriction = 1.0;  // high: most contacts stick
 /// kSpatialSortThreshold of dynamics/engine.cpp: from this many grains on, a rebuild reorders them.
 constexpr std::size_t kReorderThreshold = 1024;
 
 /// A frictional gas of 1500 grains under compression: about 2000 contacts, two thirds sticking.
 Engine<3> loaded_frictional_state() {
-  const Material glass = Material::glass();
-  GasState<3> gas = random_gas<3>(1500, kRadius, glass.density, 0.35, 21);
-  std::mt19937_64 rng(22);
-  randomize_velocities(gas.particles, 0.5, rng);
-  gas.box.set_isotropic_strain_rate(-2e4);
-  EngineSettings s;
-  s.material = glass;
-  s.friction = kFriction;
-  s.restitution = 0.5;
-  s.time_step = advise_time_step(glass, kRadius, 2.0, 0.0).time_step;
-  Engine<3> e(s, gas.box, std::move(gas.particles));
+  Engine<3> e = testing_support::compressed_frictional_engine<3>(1500, kFriction, 21);
   e.run(1200);
   return e;
 }

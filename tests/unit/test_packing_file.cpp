@@ -52,6 +52,7 @@
 #include "granjam/io/packing_file.hpp"
 #include "granjam/setup/random_gas.hpp"
 #include "granjam/util/errors.hpp"
+#include "support/compressed_engine.hpp"
 #include "support/dimensions.hpp"
 
 namespace granjam {
@@ -198,17 +199,7 @@ TYPED_TEST(packing_round_trip, without_contacts_and_metadata_dim_is_overridden) 
 
 template <int D>
 Engine<D> compressed_engine(std::size_t n, double mu, std::uint64_t seed) {
-  const Material glass = Material::glass();
-  GasState<D> gas = random_gas<D>(n, kRadius, glass.density, D == 3 ? 0.35 : 0.5, seed);
-  std::mt19937_64 rng(seed + 1);
-  randomize_velocities(gas.particles, 0.5, rng);
-  gas.box.set_isotropic_strain_rate(-2e4);
-  EngineSettings s;
-  s.material = glass;
-  s.friction = mu;
-  s.restitution = 0.5;
-  s.time_step = advise_time_step(glass, kRadius, 2.0, 0.0).time_step;
-  return Engine<D>(s, gas.box, std::move(gas.particles));
+  return testing_support::compressed_frictional_engine<D>(n, mu, seed);
 }
 
 template <typename Dim>

@@ -16,6 +16,7 @@
 #include <iostream>
 #include <random>
 
+#include "support/compressed_engine.hpp"
 #include "support/dimensions.hpp"
 #include "support/temp_dir.hpp"
 
@@ -29,21 +30,11 @@ namespace {
 
 using testing_support::TempDir;
 
-constexpr double kRadius = 50e-6;
+constexpr double kRadius = testing_support::kCompressedGrainRadius;
 
 template <int D>
 Engine<D> compressed_frictional(std::size_t n, std::uint64_t seed) {
-  const Material glass = Material::glass();
-  GasState<D> gas = random_gas<D>(n, kRadius, glass.density, D == 3 ? 0.35 : 0.5, seed);
-  std::mt19937_64 rng(seed + 1);
-  randomize_velocities(gas.particles, 0.5, rng);
-  gas.box.set_isotropic_strain_rate(-2e4);
-  EngineSettings s;
-  s.material = glass;
-  s.friction = 0.3;
-  s.restitution = 0.5;
-  s.time_step = advise_time_step(glass, kRadius, 2.0, 0.0).time_step;
-  return Engine<D>(s, gas.box, std::move(gas.particles));
+  return testing_support::compressed_frictional_engine<D>(n, 0.3, seed);
 }
 
 template <typename Dim>
