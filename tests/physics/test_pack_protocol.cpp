@@ -18,6 +18,8 @@
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "granjam/analysis/contact_network.hpp"
 #include "granjam/contact/hertz_mindlin.hpp"
 #include "granjam/contact/restitution_map.hpp"
@@ -376,6 +378,42 @@ TEST(pack_protocol_resume, format_1_2_and_3_checkpoints_resume_with_the_same_bit
   EXPECT_THROW((void)PackProtocol<3>::resume(s, bytes2 + std::string(kWallField, '\0')), InputError);
 }
 
+// A run stopped by its step budget resumes with a larger one (it was refused: max_steps was part of
+// the fingerprint) and ends with the bits of a run that had the larger budget from the start; a
+// checkpoint written before, whose fingerprint holds "max N", resumes the same way.
+TEST(pack_protocol_resume, a_larger_step_budget_resumes_with_the_same_bits) {
+  PackProtocolSettings s = settings<3>(0.3, 3e-5);  // about 1 MPa: a few 10^4 steps at this size
+  const GasState<3> gas = small_gas<3>(120, 6);
+  const PackProtocol<3> whole = run_to_end(PackProtocol<3>(s, gas));
+  PackProtocolSettings small_budget = s;
+  small_budget.max_steps = whole.steps() / 2;
+  PackProtocol<3> capped(small_budget, gas);
+  while (!capped.finished() && !capped.step_cap_reached()) capped.advance();
+  ASSERT_TRUE(capped.step_cap_reached());
+  ASSERT_FALSE(capped.finished());
+  const std::string bytes = capped.checkpoint();
+  expect_same_bits(whole, run_to_end(PackProtocol<3>::resume(s, bytes)));
+
+  // The same checkpoint with the fingerprint of before: " max N" after the check interval.
+  const std::string magic = "granjam pack checkpoint, format 4";
+  const std::string fingerprint = small_budget.fingerprint();
+  const std::size_t header = 8 + magic.size() + 4 + 8 + fingerprint.size();
+  ASSERT_EQ(bytes.substr(header - fingerprint.size(), fingerprint.size()), fingerprint);
+  std::string legacy = fingerprint;
+  const std::string check = fmt::format("check {} ", s.check_interval);
+  ASSERT_NE(legacy.find(check), std::string::npos);
+  legacy.insert(legacy.find(check) + check.size(), fmt::format("max {} ", small_budget.max_steps));
+  io::BinaryWriter old;
+  old.put_string(magic);
+  old.put<std::int32_t>(3);
+  old.put_string(legacy);
+  expect_same_bits(whole, run_to_end(PackProtocol<3>::resume(s, old.bytes() + bytes.substr(header))));
+  // Its other fields are still compared.
+  PackProtocolSettings other = s;
+  other.controller_gain = 2.0;
+  EXPECT_THROW((void)PackProtocol<3>::resume(other, old.bytes() + bytes.substr(header)), InputError);
+}
+
 // The checkpoint carries the run's wall-clock seconds so far, so that a resumed run reports the
 // time of all its legs; the number is not part of the state and leaves the bits alone.
 TEST(pack_protocol_resume, wall_seconds_travel_with_the_checkpoint) {
@@ -506,6 +544,30 @@ TEST(pack_protocol_resume, other_settings_or_damaged_bytes_are_rejected) {
   PackProtocolSettings other = s;
   other.engine.friction = 0.5;
   EXPECT_THROW((void)PackProtocol<3>::resume(other, bytes), InputError);
+  // The message names the setting that differs, with both values ("other settings" before).
+  const auto message = [&](const PackProtocolSettings& t) {
+    try {
+      (void)PackProtocol<3>::resume(t, bytes);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("resumed");
+  };
+  EXPECT_NE(message(other).find("written with --mu 0.3, not 0.5"), std::string::npos) << message(other);
+  other = s;
+  other.inertial_number = 2e-3;
+  EXPECT_NE(message(other).find("--inertial-number 0.001, not 0.002"), std::string::npos) << message(other);
+  other = s;
+  other.background_damping = 10.0;
+  EXPECT_NE(message(other).find("--background-damping the default, not 10"), std::string::npos) << message(other);
+  other = s;
+  other.pressures = {2.0 * s.pressures[0]};
+  EXPECT_NE(message(other).find("--pressure "), std::string::npos) << message(other);
+  other.compression_only = true;  // the first field that differs: --jamming
+  EXPECT_NE(message(other).find("--jamming false, not true"), std::string::npos) << message(other);
+  other = s;
+  other.max_steps = 7;  // a budget, not a setting of the trajectory
+  EXPECT_EQ(message(other), "resumed");
   EXPECT_THROW((void)PackProtocol<3>::resume(s, bytes.substr(0, bytes.size() / 2)), InputError);
   EXPECT_THROW((void)PackProtocol<2>::resume(s, bytes), InputError);
 }

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <map>
+#include <optional>
+#include <sstream>
 
 #include <fmt/format.h>
 
@@ -24,6 +28,84 @@ constexpr const char* kCheckpointMagic = "granjam pack checkpoint, format 4";
 constexpr const char* kCheckpointMagicV3 = "granjam pack checkpoint, format 3";
 constexpr const char* kCheckpointMagicV2 = "granjam pack checkpoint, format 2";
 constexpr const char* kCheckpointMagicV1 = "granjam pack checkpoint, format 1";
+
+/// The option of each fingerprint field, for the message of a refused resume. "max" (the step
+/// budget, --max-steps) was a field before resumes could raise it: checkpoints written then still
+/// hold it, and it is not compared.
+struct FingerprintField {
+  const char* key;
+  const char* option;
+};
+constexpr FingerprintField kFingerprintFields[] = {
+    {"E", "--youngs-modulus"}, {"nu", "--poisson"}, {"rho", "--density"}, {"mu", "--mu"}, {"e", "--restitution"},
+    {"alpha", "--damping-coefficient"}, {"gt", "the tangential damping factor"}, {"skin", "--skin"},
+    {"overlap", "the blow-up overlap"}, {"compression_only", "--jamming"}, {"I", "--inertial-number"},
+    {"gain", "--controller-gain"}, {"floor", "--controller-floor"}, {"gamma_b", "--background-damping"},
+    {"ftol", "--force-tolerance"}, {"ttol", "--torque-tolerance"}, {"ktol", "--kinetic-tolerance"},
+    {"ptol", "--pressure-tolerance"}, {"eps", "--force-threshold"}, {"m", "--rattler-min-contacts"},
+    {"control", "--control-interval"}, {"check", "--check-interval"}, {"max", "--max-steps"},
+    {"pressures", "--pressure"}, {"dt", "--time-step"}, {"relaxation", "--relaxation"}};
+constexpr const char* kBudgetKey = "max";
+
+/// A fingerprint as key -> value ("pressures" holds every target); nothing if a word is neither a
+/// known key nor follows one.
+std::optional<std::map<std::string, std::string>> fingerprint_fields(const std::string& f) {
+  std::map<std::string, std::string> out;
+  std::istringstream words(f);
+  std::string word, key;
+  while (words >> word) {
+    const bool is_key = std::any_of(std::begin(kFingerprintFields), std::end(kFingerprintFields),
+                                    [&](const FingerprintField& k) { return word == k.key; });
+    if (is_key) {
+      key = word;
+      out[key];
+    } else if (key.empty()) {
+      return std::nullopt;
+    } else {
+      std::string& value = out[key];
+      if (!value.empty()) value += ' ';
+      value += word;
+    }
+  }
+  return out;
+}
+
+/// How the settings of a checkpoint's fingerprint differ from these, field by field, in the
+/// options' names ("--inertial-number 0.001, not 0.002"); empty when they agree but for the budget.
+std::string fingerprint_difference(const std::string& stored, const std::string& current, bool compression_only) {
+  const auto a = fingerprint_fields(stored), b = fingerprint_fields(current);
+  if (!a || !b) return "other settings";
+  // Each number in its shortest round-trip form (0.3, not 0.29999999999999999).
+  const auto readable = [](const std::string& value) {
+    std::istringstream words(value);
+    std::string word, out;
+    while (words >> word) {
+      std::size_t used = 0;
+      double v = 0.0;
+      try {
+        v = std::stod(word, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (!out.empty()) out += ' ';
+      out += used == word.size() ? fmt::format("{}", v) : word;
+    }
+    return out;
+  };
+  const auto shown = [&](const std::map<std::string, std::string>& m, const std::string& key) -> std::string {
+    const auto it = m.find(key);
+    if (it == m.end()) return "none";
+    return it->second == "-1" ? "the default" : readable(it->second);  // -1: an optional setting left unset
+  };
+  for (const FingerprintField& k : kFingerprintFields) {
+    if (std::string(k.key) == kBudgetKey) continue;  // a budget: a resume may change it
+    const std::string was = shown(*a, k.key), now = shown(*b, k.key);
+    if (was == now) continue;
+    const std::string option = std::string(k.key) == "pressures" && compression_only ? "--ladder" : k.option;
+    return fmt::format("{} {}, not {}", option, was, now);
+  }
+  return "";
+}
 
 EngineSettings engine_settings_for(const PackProtocolSettings& s, double first_time_step) {
   EngineSettings e = s.engine;
@@ -84,13 +166,13 @@ std::string PackProtocolSettings::fingerprint(bool with_relaxation) const {
   std::string f = fmt::format(
       "E {:.17g} nu {:.17g} rho {:.17g} mu {:.17g} e {:.17g} alpha {:.17g} gt {:.17g} skin {:.17g} overlap {:.17g} "
       "compression_only {} I {:.17g} gain {:.17g} floor {:.17g} gamma_b {:.17g} ftol {:.17g} ttol {:.17g} ktol {:.17g} ptol {:.17g} "
-      "eps {:.17g} m {} control {} check {} max {} pressures",
+      "eps {:.17g} m {} control {} check {} pressures",
       m.youngs_modulus, m.poisson_ratio, m.density, engine.friction, engine.restitution,
       engine.damping_coefficient.value_or(-1.0), engine.tangential_damping_factor.value_or(-1.0),
       engine.skin.value_or(-1.0), engine.max_overlap_fraction, compression_only, inertial_number, controller_gain, controller_floor,
       background_damping.value_or(-1.0), criteria.force_tolerance, criteria.torque_tolerance,
       criteria.kinetic_tolerance, criteria.pressure_tolerance, criteria.force_bearing_threshold,
-      criteria.rattler_min_contacts, control_interval, check_interval, max_steps);
+      criteria.rattler_min_contacts, control_interval, check_interval);
   for (double p : pressures) f += fmt::format(" {:.17g}", p);
   if (time_step) f += fmt::format(" dt {:.17g}", *time_step);  // absent: the fingerprint of older checkpoints
   if (with_relaxation) f += relaxation == RelaxationMethod::fire ? " relaxation fire" : " relaxation damped";
@@ -292,8 +374,11 @@ PackProtocol<D> PackProtocol<D>::resume(const PackProtocolSettings& s, const std
       throw InputError("--resume", "not a granjam pack checkpoint");
     const auto dim = in.get<std::int32_t>();
     if (dim != D) throw InputError("--resume", fmt::format("the checkpoint is a {}D packing, not {}D", dim, D));
-    if (in.get_string() != s.fingerprint(!format1))
-      throw InputError("--resume", "the checkpoint was written with other settings; resume with the same options");
+    const std::string difference = fingerprint_difference(in.get_string(), s.fingerprint(!format1), s.compression_only);
+    if (!difference.empty())
+      throw InputError("--resume", fmt::format("the checkpoint was written with {}; resume with the same options "
+                                               "(--max-steps may change)",
+                                               difference));
     // Formats 1-3 did not record the gas's options (--n, --seed, --phi-init, sizes): such a
     // checkpoint resumes as before, on the user's word that they are the same.
     if (!format1 && !format2 && !format3) {

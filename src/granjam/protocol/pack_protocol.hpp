@@ -43,7 +43,7 @@ struct PackProtocolSettings {
   RelaxationMethod relaxation = RelaxationMethod::damped;
   std::uint64_t control_interval = 50;  ///< steps between controller and time-step updates
   std::uint64_t check_interval = 1000;  ///< steps between checks of the static criteria
-  std::uint64_t max_steps = 200000000;  ///< cap on all steps after the gas
+  std::uint64_t max_steps = 200000000;  ///< cap on all steps after the gas (not in the fingerprint)
   /// A fixed time step [s] (--time-step) instead of the advisor's, e.g. to match another code's;
   /// the run stops (BlowUpError) if it resolves a contact oscillation in fewer than
   /// kMinStepsPerOscillation steps (dynamics/time_step_advisor.hpp).
@@ -55,8 +55,12 @@ struct PackProtocolSettings {
 
   /// Throws InputError naming the option (pressures, tolerances, intervals).
   void validate() const;
-  /// Every setting at full precision: a checkpoint resumes only under identical settings.
-  /// Without `with_relaxation`, the fingerprint of format-1 checkpoints, which predate it.
+  /// Every setting that shapes the run, at full precision, as "key value" fields: a checkpoint
+  /// resumes only under identical ones, and a refused resume names the first that differs. The
+  /// step budget (max_steps) is left out, so that a run stopped at --max-steps resumes with a
+  /// larger one, with the bits of a run given that budget from the start (checkpoints written
+  /// before hold it as "max N", which is not compared). Without `with_relaxation`, the
+  /// fingerprint of format-1 checkpoints, which predate it.
   std::string fingerprint(bool with_relaxation = true) const;
 };
 
