@@ -10,7 +10,9 @@
 #
 # Long: a 3D N = 10,000 packing at the default inertial number takes tens of minutes on 2 cores.
 # Packings stay in OUT (default ./jamming_sweep) and a finished one is not rerun, so the sweep can
-# be interrupted and started again; a killed pack resumes from its checkpoint. Each pack's progress
+# be interrupted and started again; a killed pack resumes from its checkpoint, and so does one that
+# reached --max-steps (OUT/TAG.h5.unconverged.h5 holds its last state): rerun with a larger
+# --max-steps among the EXTRA PACK OPTIONS. Each pack's progress
 # lines (rung, stage, p, phi, z_all, KE/U, step, ETA) go to OUT/TAG.log: `tail -n 1 OUT/TAG.log`.
 set -euo pipefail
 n=${1:-10000}

@@ -4,6 +4,7 @@
 // stderr, checkpoints that --resume continues with the same bits, the packing as HDF5. The run
 // itself (validation, gas, protocol loop, metadata) is protocol/pack_run, shared with the Python
 // module's granjam.pack().
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -42,6 +43,9 @@ struct PackCommandOptions {
   bool check = false;
 
   std::string checkpoint_path() const { return checkpoint.value_or(output + ".checkpoint"); }
+  /// Where a run that reaches --max-steps writes its last state: never --output, which keeps
+  /// what it held (a good packing of an earlier run is not lost to an unconverged one).
+  std::string unconverged_path() const { return output + ".unconverged.h5"; }
   std::string rung_path(std::size_t k) const { return fmt::format("{}.rung{}.h5", output, k); }
 };
 
@@ -59,6 +63,9 @@ PackProtocolSettings validated_settings(PackCommandOptions& o) {
   };
   if (same_path(o.output, o.checkpoint_path()))
     throw InputError("--checkpoint", fmt::format("'{}' is also the --output file: give another path", o.checkpoint_path()));
+  if (same_path(o.unconverged_path(), o.checkpoint_path()))
+    throw InputError("--checkpoint", fmt::format("'{}' is where a run that reaches --max-steps writes its last state: "
+                                                 "give another path", o.checkpoint_path()));
   if (o.keep_ladder) {
     if (!o.pack.jamming) throw InputError("--keep-ladder", "keeps the rungs of a --jamming ladder: give --jamming too");
     for (std::size_t k = 0; k < s.pressures.size(); ++k)
@@ -148,23 +155,33 @@ void run(PackCommandOptions& o) {
   const std::size_t rungs = s.pressures.size();
   PackHooks<D> hooks;
   hooks.say = say;
+  const auto write_checkpoint = [&](const PackProtocol<D>& p) {
+    const std::string bytes = p.checkpoint(report.elapsed());
+    io::write_file_atomically(checkpoint_path, [&](std::ostream& out) { out.write(bytes.data(), bytes.size()); });
+    last_checkpoint = Clock::now();
+  };
   hooks.after_interval = [&](const PackProtocol<D>& p) {
     report.maybe_report(p, rungs);
-    if (Clock::now() - last_checkpoint > std::chrono::duration<double>(o.checkpoint_every) && !p.finished()) {
-      const std::string bytes = p.checkpoint(report.elapsed());
-      io::write_file_atomically(checkpoint_path, [&](std::ostream& out) { out.write(bytes.data(), bytes.size()); });
-      last_checkpoint = Clock::now();
-    }
+    if (Clock::now() - last_checkpoint > std::chrono::duration<double>(o.checkpoint_every) && !p.finished())
+      write_checkpoint(p);
   };
   hooks.rung_reached = [&](std::size_t k, const io::Packing<D>& rung) { io::write_packing<D>(o.rung_path(k), rung); };
   hooks.load_lowest_rung = [&] { return io::read_packing<D>(o.rung_path(0)); };
   const PackResult<D> result = run_pack(*protocol, po, s, hooks);
-  io::write_packing<D>(o.output, result.packing);
-  if (!result.converged)
+  if (!result.converged) {
+    // Nothing lost, nothing half done: --output keeps what it held; the last state goes beside it,
+    // and a checkpoint at the step cap lets --resume with a larger --max-steps go on from there.
+    io::write_packing<D>(o.unconverged_path(), result.packing);
+    write_checkpoint(*protocol);
     throw NotConvergedError(
-        fmt::format("{}; the last state is in '{}' with static_reached = 0: raise --max-steps or the tolerances",
-                    result.failure, o.output),
+        fmt::format("{}; nothing was written to '{}': the last state is in '{}' (static_reached = 0), and '{}' "
+                    "goes on from it with --resume and a larger --max-steps{}",
+                    result.failure, o.output, o.unconverged_path(), checkpoint_path,
+                    po.jamming && !result.ladder.empty() ? fmt::format(" (with the rung files '{}.rungK.h5' beside it)", o.output)
+                                                          : std::string()),
         report.elapsed());
+  }
+  io::write_packing<D>(o.output, result.packing);
 
   const auto& results = result.ladder;
   nlohmann::json summary = {{"dim", D},

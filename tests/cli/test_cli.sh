@@ -468,6 +468,42 @@ assert d["resumed"] and d["wall_seconds"] >= d["wall_seconds_this_process"] + 0.
 else
   passed=$((passed + 1))
 fi
+# pack that reaches --max-steps: the output keeps what it held (it was overwritten with the
+# unconverged state), the last state goes to OUTPUT.unconverged.h5 with static_reached = 0, and the
+# checkpoint at the cap resumes with a larger --max-steps (it was refused: max_steps was part of the
+# settings a resume must match) to the bytes of a run given that budget from the start. A resume
+# with another setting names it.
+nc_args=(pack --n 150 --mu 0.3 --pressure 1e6 --inertial-number 1e-3 --quiet --seed 3)
+if OMP_NUM_THREADS=1 "$granjam" "${nc_args[@]}" --max-steps 2000000 -o "$work/nc_whole.h5" 2>"$err" >/dev/null; then
+  cp "$work/nc_whole.h5" "$work/nc.h5"
+  OMP_NUM_THREADS=1 "$granjam" "${nc_args[@]}" --max-steps 5000 --checkpoint-every 0.05 -o "$work/nc.h5" >"$out" 2>"$err"
+  rc=$?
+  if [ "$rc" -ne 4 ] || ! grep -q "nothing was written to '$work/nc.h5': the last state is in '$work/nc.h5.unconverged.h5'" "$err"; then
+    fail "pack at --max-steps: exit $rc, $(cat "$err")"
+  elif ! cmp -s "$work/nc.h5" "$work/nc_whole.h5"; then
+    fail "pack at --max-steps overwrote the good packing in its output"
+  elif ! "$python" -c '
+import h5py, sys
+f = h5py.File(sys.argv[1], "r")
+assert f.attrs["static_reached"] == 0 and f.attrs["steps"] == 5000, dict(f.attrs)
+' "$work/nc.h5.unconverged.h5" 2>>"$err" || [ ! -s "$work/nc.h5.checkpoint" ]; then
+    fail "pack at --max-steps: no unconverged state or no checkpoint: $(cat "$err"; ls "$work")"
+  else
+    passed=$((passed + 1))
+  fi
+  rm "$work/nc.h5"
+  expect_error 2 "the checkpoint was written with --inertial-number 0.001, not 0.002" \
+    pack --n 150 --mu 0.3 --pressure 1e6 --inertial-number 2e-3 --quiet --seed 3 -o "$work/nc.h5" --resume
+  if OMP_NUM_THREADS=2 "$granjam" "${nc_args[@]}" --max-steps 2000000 --resume -o "$work/nc.h5" >/dev/null 2>"$err" &&
+    cmp -s "$work/nc.h5" "$work/nc_whole.h5" && [ ! -e "$work/nc.h5.checkpoint" ]; then
+    passed=$((passed + 1))
+  else
+    fail "pack --resume with a larger --max-steps: $(cat "$err"), not the uninterrupted run's bytes, or a checkpoint left"
+  fi
+else
+  fail "pack ${nc_args[*]}: $(cat "$err")"
+fi
+rm -f "$work"/nc*
 # pack --jamming: a ladder of static packings at increasing measured pressure, the jamming point
 # extrapolated, the lowest rung written with the ladder as /protocol series (h5py reads them).
 if OMP_NUM_THREADS=1 "$granjam" pack --n 200 --mu inf --jamming --inertial-number 1e-3 --quiet --json \
