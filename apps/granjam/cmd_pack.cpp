@@ -77,6 +77,29 @@ PackProtocolSettings validated_settings(PackCommandOptions& o) {
   return s;
 }
 
+/// A --jamming run resumed past rung 0 ends by reading rung 0's file (its output is the lowest
+/// rung), and --keep-ladder keeps every rung's: each must be readable now, before any work, not
+/// only once the remaining rungs are computed (a missing rung0.h5 failed then with "cannot open").
+template <int D>
+void require_rung_files(const PackCommandOptions& o, std::size_t rungs_reached) {
+  const std::size_t needed = o.keep_ladder ? rungs_reached : std::min<std::size_t>(rungs_reached, 1);
+  for (std::size_t k = 0; k < needed; ++k) {
+    std::string problem;
+    try {
+      const io::Packing<D> rung = io::read_packing<D>(o.rung_path(k));
+      if (static_cast<long long>(rung.particles.size()) != o.pack.n)
+        problem = fmt::format("it holds {} grains, not {}", rung.particles.size(), o.pack.n);
+    } catch (const std::exception& e) {
+      problem = e.what();
+    }
+    if (!problem.empty())
+      throw InputError("--resume", fmt::format("the checkpoint is past rung {}, and its packing '{}' ({}) cannot be read: "
+                                               "{}; rerun without --resume{}",
+                                               k, o.rung_path(k), k == 0 ? "the output is the lowest rung" : "kept by --keep-ladder",
+                                               problem, k == 0 ? "" : ", or resume without --keep-ladder"));
+  }
+}
+
 std::string read_whole_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError("--resume", fmt::format("cannot read '{}'", path));
@@ -144,6 +167,7 @@ void run(PackCommandOptions& o) {
   std::unique_ptr<PackProtocol<D>> protocol;
   if (o.resume) {
     protocol = std::make_unique<PackProtocol<D>>(PackProtocol<D>::resume(s, read_whole_file(checkpoint_path)));
+    if (po.jamming) require_rung_files<D>(o, protocol->results().size());
     report.resumed(protocol->wall_seconds_before_resume(), protocol->steps());
     report.say(fmt::format("resumed from '{}' at step {} ({:.0f} s of wall time before)", checkpoint_path,
                            protocol->steps(), protocol->wall_seconds_before_resume()));

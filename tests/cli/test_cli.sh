@@ -503,7 +503,25 @@ assert f.attrs["static_reached"] == 0 and f.attrs["steps"] == 5000, dict(f.attrs
 else
   fail "pack ${nc_args[*]}: $(cat "$err")"
 fi
-rm -f "$work"/nc*
+# A --jamming resume past rung 0 needs rung 0's file (the output is the lowest rung): without it
+# the resume is refused at once, naming --resume (it failed with 'cannot open' only after the rest of the
+# ladder was computed).
+jam_args=(pack --n 150 --mu 0.3 --jamming --ladder 1e6,2e6 --inertial-number 1e-3 --quiet)
+OMP_NUM_THREADS=1 "$granjam" "${jam_args[@]}" --max-steps 35000 -o "$work/jr.h5" >/dev/null 2>"$err"
+rc=$?
+if [ "$rc" -eq 4 ] && [ -s "$work/jr.h5.rung0.h5" ] && [ -s "$work/jr.h5.checkpoint" ] && grep -q "rung files" "$err"; then
+  rm "$work/jr.h5.rung0.h5"
+  expect_error 2 "--resume: the checkpoint is past rung 0, and its packing '$work/jr.h5.rung0.h5'" \
+    "${jam_args[@]}" --max-steps 100000 -o "$work/jr.h5" --resume
+  if grep -q "rerun without --resume" "$err" && [ ! -e "$work/jr.h5" ] && [ -z "$(ls "$work" | grep jr.h5.rung1)" ]; then
+    passed=$((passed + 1))
+  else
+    fail "a --jamming resume without rung 0: $(cat "$err"; ls "$work")"
+  fi
+else
+  fail "pack --jamming at --max-steps past rung 0: exit $rc, $(cat "$err"; ls "$work")"
+fi
+rm -f "$work"/nc* "$work"/jr.h5*
 # pack --jamming: a ladder of static packings at increasing measured pressure, the jamming point
 # extrapolated, the lowest rung written with the ladder as /protocol series (h5py reads them).
 if OMP_NUM_THREADS=1 "$granjam" pack --n 200 --mu inf --jamming --inertial-number 1e-3 --quiet --json \
