@@ -393,12 +393,13 @@ else
   fail "pack --check of the project's pressures: $(cat "$err")"
 fi
 expect_error 2 "--inertial-number: must be at most 0.1" pack --n 200 --pressure 1e4 --inertial-number 1e300 -o "$work/p.h5"  # blamed --time-step
-# A blow-up advises the command's own options: impact has no --time-step.
+# impact has no --time-step: a speed whose Hertz overlap the law cannot take is refused up front,
+# naming --normal-velocity (it had blown up advising --time-step).
 "$granjam" impact --normal-velocity 1000 >"$out" 2>"$err"
-if [ $? -eq 3 ] && grep -q -- "--normal-velocity" "$err" && ! grep -q -- "--time-step" "$err"; then
+if [ $? -eq 2 ] && grep -q -- "--normal-velocity" "$err" && ! grep -q -- "--time-step" "$err"; then
   passed=$((passed + 1))
 else
-  fail "impact blow-up advice: $(cat "$err")"
+  fail "impact at 1000 m/s: $(cat "$err")"
 fi
 if [ -n "$(ls "$work")" ]; then fail "bad input left files: $(ls "$work")"; else passed=$((passed + 1)); fi
 # --checkpoint on the --output path: the run wrote the packing, then removed it as its checkpoint.
