@@ -302,7 +302,7 @@ BAD_PACK = [
     ({"pressure": None, "jamming": False}, "pressure", []),
     ({"ladder": [1e3, 2e3]}, "ladder", ["--ladder", "1e3,2e3"]),
     ({"pressure": None, "ladder": [1e3]}, "ladder", ["--jamming", "--ladder", "1e3"]),
-    ({"pressure": None, "ladder": [2e3, 1e3]}, "pressure", ["--jamming", "--ladder", "2e3,1e3"]),
+    ({"pressure": None, "ladder": [2e3, 1e3]}, "ladder", ["--jamming", "--ladder", "2e3,1e3"]),
     ({"radius": -1.0}, "radius", ["--radius", "-1"]),
     ({"restitution": 0.0}, "restitution", ["--restitution", "0"]),
     ({"poisson": 0.7}, "poisson", ["--poisson", "0.7"]),
