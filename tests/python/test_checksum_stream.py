@@ -19,17 +19,10 @@ import sys
 import h5py
 import numpy as np
 
-passed = 0
-failed = 0
+from check_tally import Tally
 
-
-def check(condition, what):
-    global passed, failed
-    if condition:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAILED: {what}")
+TALLY = Tally()
+check = TALLY.check
 
 
 # The layout table of docs/file-format.md: dataset -> (numpy kind, element size).
@@ -130,8 +123,7 @@ def main(markdown_path, paths):
             doc_computed, doc_stored = documented(path)
             check(doc_computed == stored and doc_stored == stored,
                   f"{path}: the checker of the documentation gives {doc_computed}, the file says {stored}")
-    print(f"test_checksum_stream: {passed} passed, {failed} failed")
-    return 1 if failed else 0
+    return TALLY.summary("test_checksum_stream: ")
 
 
 if __name__ == "__main__":

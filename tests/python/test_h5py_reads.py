@@ -13,17 +13,10 @@ import sys
 import h5py
 import numpy as np
 
-passed = 0
-failed = 0
+from check_tally import Tally
 
-
-def check(condition, what):
-    global passed, failed
-    if condition:
-        passed += 1
-    else:
-        failed += 1
-        print(f"FAILED: {what}")
+TALLY = Tally()
+check = TALLY.check
 
 
 def main(path):
@@ -78,8 +71,7 @@ def main(path):
         empty = f.attrs["empty"]
         check(isinstance(empty, str) and empty == "", f"empty is an empty str ({empty!r})")
 
-    print(f"{passed} passed, {failed} failed")
-    return 0 if failed == 0 else 1
+    return TALLY.summary()
 
 
 if __name__ == "__main__":
