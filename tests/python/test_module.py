@@ -302,14 +302,18 @@ BAD_PACK = [
     ({"pressure": None, "jamming": False}, "pressure", []),
     ({"ladder": [1e3, 2e3]}, "ladder", ["--ladder", "1e3,2e3"]),
     ({"pressure": None, "ladder": [1e3]}, "ladder", ["--jamming", "--ladder", "1e3"]),
-    ({"pressure": None, "ladder": [2e3, 1e3]}, "ladder", ["--jamming", "--ladder", "2e3,1e3"]),
+    ({"pressure": None, "ladder": [2e3, 1e3]}, "ladder", ["--jamming", "--ladder", "2e3,1e3"]),  # was "pressure"
+    ({"pressure": 1e300}, "pressure", ["--pressure", "1e300"]),  # the pressure bound (docs/protocol.md)
+    ({"pressure": None, "ladder": [1e3, 1e300]}, "ladder", ["--jamming", "--ladder", "1e3,1e300"]),
     ({"radius": -1.0}, "radius", ["--radius", "-1"]),
+    ({"skin": 1.0}, "skin", ["--skin", "1"]),  # a box too narrow for the neighbour list
     ({"restitution": 0.0}, "restitution", ["--restitution", "0"]),
     ({"poisson": 0.7}, "poisson", ["--poisson", "0.7"]),
     ({"density": -1.0}, "density", ["--density", "-1"]),
     ({"youngs_modulus": -1.0}, "youngs_modulus", ["--youngs-modulus", "-1"]),
     ({"shear_modulus": 0.0}, "shear_modulus", ["--shear-modulus", "0"]),
     ({"inertial_number": 0.0}, "inertial_number", ["--inertial-number", "0"]),
+    ({"inertial_number": 1e300}, "inertial_number", ["--inertial-number", "1e300"]),  # was "time_step"
     ({"controller_gain": 0.0}, "controller_gain", ["--controller-gain", "0"]),
     ({"controller_floor": 2.0}, "controller_floor", ["--controller-floor", "2"]),
     ({"background_damping": -1.0}, "background_damping", ["--background-damping", "-1"]),
@@ -325,6 +329,14 @@ BAD_PACK = [
     ({"time_step": 1e-6}, "time_step", ["--time-step", "1e-6"]),
     ({"threads": 0}, "threads", ["--threads", "0"]),
 ]
+
+
+def test_a_gas_that_cannot_be_made_names_phi_init():
+    # 3D phi_init 0.7399 is in range but far above jamming: the gas blows up while it is made,
+    # which is bad input (it was a RuntimeError, the CLI's exit 3).
+    with pytest.raises(granjam.InputError, match="^phi_init: the frictionless gas at phi 0.7399") as e:
+        granjam.pack(**{**PACK3D, "n": 100, "phi_init": 0.7399})
+    assert e.value.parameter == "phi_init" and "--" not in str(e.value)
 
 
 @pytest.mark.parametrize("kwargs, parameter, cli", BAD_PACK, ids=[b[1] + str(i) for i, b in enumerate(BAD_PACK)])
