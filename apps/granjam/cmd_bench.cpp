@@ -90,14 +90,15 @@ void require_packing_holds_neighbour_list(const BenchOptions& o, const io::Lammp
   Vec<D> lengths = packing.box.lengths();
   for (int k = 0; k < D; ++k) lengths[k] *= o.tile;
   const PeriodicBox<D> box(lengths);
-  if (VerletList<D>::box_admits(box, VerletList<D>::cutoff_for(r_max, o.skin))) return;
-  const bool skin_fails = VerletList<D>::box_admits(box, VerletList<D>::cutoff_for(r_max, default_skin(r_max)));
-  throw InputError(skin_fails ? "--skin" : "--packing",
+  const NeighbourListFit fit = neighbour_list_fit(box, r_max, std::optional<double>(o.skin));
+  if (fit == NeighbourListFit::fits) return;
+  const bool blame_skin = fit == NeighbourListFit::skin_too_large;
+  throw InputError(blame_skin ? "--skin" : "--packing",
                    fmt::format("the box of '{}' ({:.4g} m at its narrowest{}) must exceed twice the neighbour cutoff "
                                "2 R_max + skin = {:.4g} m: {}",
                                *o.packing, box.min_length(), o.tile > 1 ? ", with --tile" : "",
                                VerletList<D>::cutoff_for(r_max, o.skin),
-                               skin_fails ? fmt::format("give a --skin below {:.4g} m", 0.5 * box.min_length() - 2.0 * r_max)
+                               blame_skin ? fmt::format("give a --skin below {:.4g} m", largest_admitted_skin(box, r_max))
                                           : std::string("the packing has too few grains (a larger --tile helps)")));
 }
 

@@ -305,6 +305,26 @@ TYPED_TEST(NeighborListTest, BoxCapacityCheckAgreesWithTheBuild) {
     }
 }
 
+// The rule a --packing's box is judged by (granjam bench): at the largest admitted skin the list's
+// build is on the edge, as written out from VerletList's condition L_min > 2 (2 R_max + skin); the
+// given skin is blamed only where the default skin 0.2 R_max fits.
+TYPED_TEST(NeighborListTest, NeighbourListFitNamesWhatIsToBlame) {
+  constexpr int D = TypeParam::value;
+  Vec<D> lengths = uniform_lengths<D>(1.0);
+  lengths[0] = 6.0 * kRadius;  // the narrowest: the list holds skins below 3 R - 2 R = R
+  const PeriodicBox<D> box(lengths);
+  EXPECT_DOUBLE_EQ(largest_admitted_skin(box, kRadius), kRadius);
+  EXPECT_EQ(neighbour_list_fit(box, kRadius, std::optional<double>(0.99 * kRadius)), NeighbourListFit::fits);
+  EXPECT_EQ(neighbour_list_fit(box, kRadius, std::optional<double>(1.01 * kRadius)), NeighbourListFit::skin_too_large);
+  EXPECT_EQ(neighbour_list_fit(box, kRadius, std::nullopt), NeighbourListFit::fits);  // 0.2 R
+  // A box of 4.3 R: the default skin needs 4.4 R, so no skin of a useful size is to blame.
+  lengths[0] = 4.3 * kRadius;
+  const PeriodicBox<D> narrow(lengths);
+  EXPECT_EQ(neighbour_list_fit(narrow, kRadius, std::optional<double>(0.1 * kRadius)), NeighbourListFit::fits);
+  EXPECT_EQ(neighbour_list_fit(narrow, kRadius, std::optional<double>(0.5 * kRadius)), NeighbourListFit::box_too_small);
+  EXPECT_EQ(neighbour_list_fit(narrow, kRadius, std::nullopt), NeighbourListFit::box_too_small);
+}
+
 // Pairs that are close only through the periodic images (across a face, and across the corner
 // on every axis at once) are listed, on both build paths.
 TYPED_TEST(NeighborListTest, FindsPairsAcrossThePeriodicBoundary) {

@@ -7,10 +7,30 @@
 #include <optional>
 #include <vector>
 
+#include "granjam/geometry/periodic_box.hpp"
+
 namespace granjam {
 
 /// The Verlet skin when none is given: a fifth of the largest radius (dynamics/engine.cpp).
 inline double default_skin(double max_radius) { return 0.2 * max_radius; }
+
+/// How a box holds the neighbour list of grains up to R_max with a skin (VerletList::box_admits).
+enum class NeighbourListFit {
+  fits,            ///< every box length exceeds twice the cutoff 2 R_max + skin
+  skin_too_large,  ///< it does not, but it would with the default skin: the given skin is to blame
+  box_too_small,   ///< not even the default skin fits: the box holds too few grains
+};
+
+/// Whether `box` holds the neighbour list of grains up to `max_radius` with `skin` (default
+/// default_skin(max_radius)), and if not, what is to blame: the one rule of every command's check.
+template <int D>
+NeighbourListFit neighbour_list_fit(const PeriodicBox<D>& box, double max_radius, const std::optional<double>& skin);
+
+/// The skin below which `box` holds the list: min L / 2 - 2 R_max (box_admits is strict).
+template <int D>
+double largest_admitted_skin(const PeriodicBox<D>& box, double max_radius) {
+  return 0.5 * box.min_length() - 2.0 * max_radius;
+}
 
 /// Throws InputError unless `tiles`^D copies (tiles per axis, granjam bench --tile) of the cubic
 /// periodic box of `radii` at volume fraction `densest_phi` hold the neighbour list of `skin`
