@@ -110,6 +110,7 @@ add_executable(granjam
   apps/granjam/main.cpp
   apps/granjam/cli_common.cpp
   apps/granjam/openmp_spin.cpp
+  apps/granjam/stop_signals.cpp
   apps/granjam/cmd_impact.cpp
   apps/granjam/cmd_simulate.cpp
   apps/granjam/cmd_bench.cpp

@@ -17,6 +17,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "stop_signals.hpp"
 #include "granjam/io/atomic_file.hpp"
 #include "granjam/io/packing_file.hpp"
 #include "granjam/material/validate.hpp"
@@ -160,6 +161,7 @@ void run(PackCommandOptions& o) {
   const PackProtocolSettings s = validated_settings(o);
   if (o.check) return;  // --check: every option is valid, nothing more
   const PackOptions& po = o.pack;
+  StopSignalScope stop_signals;  // SIGTERM, SIGINT: a checkpoint after this interval, then exit
   ProgressReporter report(o);
   const std::string checkpoint_path = o.checkpoint_path();
   const auto say = [&](const std::string& line) { report.say(line); };
@@ -186,6 +188,14 @@ void run(PackCommandOptions& o) {
   };
   hooks.after_interval = [&](const PackProtocol<D>& p) {
     report.maybe_report(p, rungs);
+    if (!p.finished())
+      if (const int signal = stop_signals.take()) {
+        write_checkpoint(p);
+        throw StoppedBySignal(signal, fmt::format("stopped by {} at step {}: the state is in the checkpoint '{}', and "
+                                                  "nothing was written to '{}'; the same command with --resume goes "
+                                                  "on from it, with the bits of a run never stopped",
+                                                  signal_name(signal), p.steps(), checkpoint_path, o.output));
+      }
     if (Clock::now() - last_checkpoint > std::chrono::duration<double>(o.checkpoint_every) && !p.finished())
       write_checkpoint(p);
   };

@@ -25,6 +25,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "stop_signals.hpp"
 #include "granjam/analysis/contact_network.hpp"
 #include "granjam/analysis/network_statistics.hpp"
 #include "granjam/analysis/network_summary.hpp"
@@ -197,6 +198,8 @@ Outcome run_unit(const Campaign& c, const Unit& u) {
     }
     out.metrics = read_metrics(path);
     out.ok = true;
+  } catch (const StoppedBySignal&) {
+    throw;  // the sweep stops too; the unit stays 'running', and the next sweep resumes its checkpoint
   } catch (const InputError& e) {
     out.message = fmt::format("{}: {}", e.parameter(), e.what());
   } catch (const NotConvergedError& e) {  // pack's total here too, so a resumed unit's earlier legs count

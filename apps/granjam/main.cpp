@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "openmp_spin.hpp"
+#include "stop_signals.hpp"
 #include "granjam/util/errors.hpp"
 
 namespace {
@@ -62,6 +63,9 @@ int main(int argc, char** argv) {
   } catch (const granjam::NotConvergedError& e) {
     std::cerr << "granjam: " << e.what() << '\n';
     return 4;
+  } catch (const granjam::cli::StoppedBySignal& e) {
+    std::cerr << "granjam: " << e.what() << '\n';
+    return 128 + e.signal();  // the shell's code of a process ended by that signal
   } catch (const granjam::IntegrityError& e) {
     std::cerr << "granjam: " << e.what() << '\n';
     return 5;

@@ -469,6 +469,33 @@ assert d["resumed"] and d["wall_seconds"] >= d["wall_seconds_this_process"] + 0.
 else
   passed=$((passed + 1))
 fi
+# pack stopped by SIGTERM (a batch scheduler's warning before SIGKILL) or SIGINT: it checkpoints
+# after the current interval and exits with 128 + the signal, writing no output; before, the
+# default action lost the work since the last checkpoint (here none: --checkpoint-every 1000).
+# The resume writes the bytes of the uninterrupted run.
+for signal in TERM INT; do
+  OMP_NUM_THREADS=1 "$granjam" "${pack_args[@]}" -o "$work/stopped_$signal.h5" --checkpoint-every 1000 2>"$err" &
+  pid=$!
+  sleep 1
+  kill -s "$signal" "$pid"
+  wait "$pid"
+  rc=$?
+  code=$([ "$signal" = TERM ] && echo 143 || echo 130)
+  if [ "$rc" != "$code" ] || ! grep -q "stopped by SIG$signal at step [0-9]" "$err"; then
+    fail "pack on SIG$signal: exit $rc (expected $code): $(cat "$err")"
+  elif [ -e "$work/stopped_$signal.h5" ] || [ ! -s "$work/stopped_$signal.h5.checkpoint" ]; then
+    fail "pack on SIG$signal: wrote an output, or no checkpoint: $(ls "$work")"
+  else
+    passed=$((passed + 1))
+  fi
+done
+if ! OMP_NUM_THREADS=2 "$granjam" "${pack_args[@]}" -o "$work/stopped_TERM.h5" --resume 2>"$err" >/dev/null; then
+  fail "pack --resume after SIGTERM: $(cat "$err")"
+elif ! cmp -s "$work/whole.h5" "$work/stopped_TERM.h5"; then
+  fail "pack --resume after SIGTERM wrote other bytes than an uninterrupted run"
+else
+  passed=$((passed + 1))
+fi
 # pack that reaches --max-steps: the output keeps what it held (it was overwritten with the
 # unconverged state), the last state goes to OUTPUT.unconverged.h5 with static_reached = 0, and the
 # checkpoint at the cap resumes with a larger --max-steps (it was refused: max_steps was part of the

@@ -26,6 +26,7 @@
 #include "granjam/dynamics/observables.hpp"
 #include "granjam/dynamics/time_step_advisor.hpp"
 #include "granjam/io/binary_stream.hpp"
+#include "granjam/io/checksum.hpp"
 #include "granjam/io/packing_file.hpp"
 #include "granjam/protocol/frictionless_gas.hpp"
 #include "granjam/protocol/pack_protocol.hpp"
@@ -337,13 +338,23 @@ TEST(pack_protocol_resume, format_1_2_and_3_checkpoints_resume_with_the_same_bit
   PackProtocol<3> first(s, gas);
   for (int k = 0; k < 100; ++k) first.advance();
   ASSERT_FALSE(first.finished());
-  const std::string v4 = first.checkpoint(12.5);
-  const std::string magic4 = "granjam pack checkpoint, format 4";
-  const std::size_t header = 8 + magic4.size() + 4 + 8 + s.fingerprint().size() + 8 + s.gas_origin.size();
-  ASSERT_EQ(v4.substr(8, magic4.size()), magic4);
+  const std::string v5 = first.checkpoint(12.5);
+  const std::string magic5 = "granjam pack checkpoint, format 5";
+  const std::size_t header = 8 + magic5.size() + 4 + 8 + s.fingerprint().size() + 8 + s.gas_origin.size();
+  ASSERT_EQ(v5.substr(8, magic5.size()), magic5);
+  constexpr std::size_t kDigest = 32;  // format 5's trailing SHA-256
   constexpr std::size_t kWallField = 8;
   constexpr std::size_t kFireFields = 1 + 4 * 8;  // active flag, alpha, step factor, two counters
-  const std::string body = v4.substr(header);
+  const std::string body = v5.substr(header, v5.size() - header - kDigest);
+  // Format 4: format 5 without the digest.
+  io::BinaryWriter v4w;
+  v4w.put_string("granjam pack checkpoint, format 4");
+  v4w.put<std::int32_t>(3);
+  v4w.put_string(s.fingerprint());
+  v4w.put_string(s.gas_origin);
+  const std::string v4 = v4w.bytes() + body;
+  ASSERT_EQ(v4.substr(8 + magic5.size()), v5.substr(8 + magic5.size(), v4.size() - 8 - magic5.size()));
+  expect_same_bits(whole, run_to_end(PackProtocol<3>::resume(s, v5)));
   // Format 3: no gas origin (it resumes under any, as before).
   io::BinaryWriter v3;
   v3.put_string("granjam pack checkpoint, format 3");
@@ -378,6 +389,46 @@ TEST(pack_protocol_resume, format_1_2_and_3_checkpoints_resume_with_the_same_bit
   EXPECT_THROW((void)PackProtocol<3>::resume(s, bytes2 + std::string(kWallField, '\0')), InputError);
 }
 
+/// The message of the InputError that resuming `bytes` throws ("" if it resumes).
+static std::string resume_refusal(const PackProtocolSettings& s, const std::string& bytes) {
+  try {
+    (void)PackProtocol<3>::resume(s, bytes);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.parameter(), "--resume");
+    return e.what();
+  }
+  return "";
+}
+
+// A format-5 checkpoint ends with the SHA-256 of its bytes (FIPS 180-4, io/checksum.hpp): one
+// flipped bit anywhere, in the state or in the digest, or a cut, is refused as damage. Before,
+// a flipped byte in a position resumed without complaint. Bytes that do not begin as a checkpoint
+// are called that, not damaged.
+TEST(pack_protocol_resume, a_changed_or_cut_checkpoint_is_refused) {
+  const PackProtocolSettings s = settings<3>(0.5, 1e-5);
+  PackProtocol<3> first(s, small_gas<3>(200, 4));
+  for (int k = 0; k < 20; ++k) first.advance();
+  const std::string bytes = first.checkpoint(3.0);
+  ASSERT_EQ(resume_refusal(s, bytes), "");
+  // The digest is the SHA-256 of all that comes before it, as written out by the hash alone.
+  EXPECT_EQ(io::sha256_hex(bytes.substr(0, bytes.size() - 32)),
+            [&] {
+              std::string hex;
+              for (std::size_t k = bytes.size() - 32; k < bytes.size(); ++k)
+                hex += fmt::format("{:02x}", static_cast<unsigned char>(bytes[k]));
+              return hex;
+            }());
+  for (const std::size_t at : {std::size_t{100}, bytes.size() / 2, bytes.size() - 40, bytes.size() - 1}) {
+    std::string flipped = bytes;
+    flipped[at] = static_cast<char>(flipped[at] ^ 0x10);
+    EXPECT_NE(resume_refusal(s, flipped).find("SHA-256 does not match"), std::string::npos) << at;
+  }
+  EXPECT_NE(resume_refusal(s, bytes.substr(0, bytes.size() - 7)).find("damaged"), std::string::npos);
+  for (const std::string& foreign : {std::string("not a checkpoint at all, just text"), std::string(),
+                                     std::string(4096, '\xff'), bytes.substr(0, 20)})
+    EXPECT_NE(resume_refusal(s, foreign).find("not a granjam pack checkpoint"), std::string::npos);
+}
+
 // A run stopped by its step budget resumes with a larger one (it was refused: max_steps was part of
 // the fingerprint) and ends with the bits of a run that had the larger budget from the start; a
 // checkpoint written before, whose fingerprint holds "max N", resumes the same way.
@@ -407,11 +458,12 @@ TEST(pack_protocol_resume, a_larger_step_budget_resumes_with_the_same_bits) {
   old.put_string(magic);
   old.put<std::int32_t>(3);
   old.put_string(legacy);
-  expect_same_bits(whole, run_to_end(PackProtocol<3>::resume(s, old.bytes() + bytes.substr(header))));
+  const std::string legacy_bytes = old.bytes() + bytes.substr(header, bytes.size() - header - 32);  // no digest
+  expect_same_bits(whole, run_to_end(PackProtocol<3>::resume(s, legacy_bytes)));
   // Its other fields are still compared.
   PackProtocolSettings other = s;
   other.controller_gain = 2.0;
-  EXPECT_THROW((void)PackProtocol<3>::resume(other, old.bytes() + bytes.substr(header)), InputError);
+  EXPECT_THROW((void)PackProtocol<3>::resume(other, legacy_bytes), InputError);
 }
 
 // The checkpoint carries the run's wall-clock seconds so far, so that a resumed run reports the

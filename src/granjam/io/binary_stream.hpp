@@ -8,6 +8,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <vector>
 
@@ -39,7 +40,8 @@ class BinaryWriter {
 
 class BinaryReader {
  public:
-  explicit BinaryReader(const std::string& bytes) : bytes_(bytes) {}
+  /// Reads `bytes`, which must outlive the reader.
+  explicit BinaryReader(std::string_view bytes) : bytes_(bytes) {}
 
   template <class T>
   T get() {
@@ -72,7 +74,7 @@ class BinaryReader {
     offset_ += n;
     return p;
   }
-  const std::string& bytes_;
+  std::string_view bytes_;
   std::size_t offset_ = 0;
 };
 

@@ -1,17 +1,21 @@
 #include "granjam/protocol/pack_protocol.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <map>
 #include <optional>
+#include <cstring>
 #include <sstream>
+#include <string_view>
 
 #include <fmt/format.h>
 
 #include "granjam/dynamics/observables.hpp"
 #include "granjam/dynamics/time_step_advisor.hpp"
 #include "granjam/io/binary_stream.hpp"
+#include "granjam/io/checksum.hpp"
 #include "granjam/material/validate.hpp"
 #include "granjam/protocol/jamming_stage_rule.hpp"
 #include "granjam/util/errors.hpp"
@@ -19,15 +23,31 @@
 namespace granjam {
 namespace {
 
-// Format 3 adds the wall-clock seconds of the run so far; format 2 added the relaxation method
-// and FIRE's state. Both older formats still resume: format 2 with no earlier wall time, format 1
-// also as damped relaxation state (FIRE starting afresh if --relaxation fire is given).
-// Format 4 adds the gas's origin (PackProtocolSettings::gas_origin) after the fingerprint;
-// format 3 the wall-clock seconds, format 2 FIRE's state.
-constexpr const char* kCheckpointMagic = "granjam pack checkpoint, format 4";
-constexpr const char* kCheckpointMagicV3 = "granjam pack checkpoint, format 3";
-constexpr const char* kCheckpointMagicV2 = "granjam pack checkpoint, format 2";
-constexpr const char* kCheckpointMagicV1 = "granjam pack checkpoint, format 1";
+// The checkpoint formats, newest first; each older one still resumes.
+//   5: a SHA-256 of every byte before it at the end, so that a changed or cut file is refused
+//      (format 4 and older resume without that check);
+//   4: the gas's origin (PackProtocolSettings::gas_origin) after the fingerprint;
+//   3: the wall-clock seconds of the run so far (format 2 resumes with no earlier wall time);
+//   2: the relaxation method and FIRE's state (format 1 resumes as damped relaxation state, FIRE
+//      starting afresh if --relaxation fire is given).
+constexpr int kCheckpointFormat = 5;
+constexpr std::string_view kCheckpointMagicStem = "granjam pack checkpoint, format ";
+constexpr std::size_t kCheckpointDigestBytes = 32;
+
+std::string checkpoint_magic(int format) { return fmt::format("{}{}", kCheckpointMagicStem, format); }
+
+/// The format of a checkpoint's bytes, from its magic string (a length, then the text), or 0 when
+/// they do not begin as a granjam pack checkpoint of a known format.
+int checkpoint_format(std::string_view bytes) {
+  for (int format = 1; format <= kCheckpointFormat; ++format) {
+    const std::string magic = checkpoint_magic(format);
+    const std::uint64_t length = magic.size();
+    if (bytes.size() >= sizeof(length) + magic.size() && std::memcmp(bytes.data(), &length, sizeof(length)) == 0 &&
+        bytes.substr(sizeof(length), magic.size()) == magic)
+      return format;
+  }
+  return 0;
+}
 
 /// The option of each fingerprint field, for the message of a refused resume. "max" (the step
 /// budget, --max-steps) was a field before resumes could raise it: checkpoints written then still
@@ -341,7 +361,7 @@ PackProgress PackProtocol<D>::progress() const {
 template <int D>
 std::string PackProtocol<D>::checkpoint(double wall_seconds) const {
   io::BinaryWriter out;
-  out.put_string(kCheckpointMagic);
+  out.put_string(checkpoint_magic(kCheckpointFormat));
   out.put<std::int32_t>(D);
   out.put_string(settings_.fingerprint());
   out.put_string(settings_.gas_origin);
@@ -358,20 +378,33 @@ std::string PackProtocol<D>::checkpoint(double wall_seconds) const {
   out.put(fire_active_);
   fire_.save(out);
   out.put(wall_seconds);
-  return out.bytes();
+  io::Sha256 digest;
+  digest.update(out.bytes());
+  const std::array<std::uint8_t, kCheckpointDigestBytes> sum = digest.digest();
+  return out.bytes() + std::string(reinterpret_cast<const char*>(sum.data()), sum.size());
 }
 
 template <int D>
 PackProtocol<D> PackProtocol<D>::resume(const PackProtocolSettings& s, const std::string& bytes) {
   s.validate();
   try {
-    io::BinaryReader in(bytes);
-    const std::string magic = in.get_string();
-    const bool format1 = magic == kCheckpointMagicV1;
-    const bool format2 = magic == kCheckpointMagicV2;
-    const bool format3 = magic == kCheckpointMagicV3;
-    if (magic != kCheckpointMagic && !format1 && !format2 && !format3)
-      throw InputError("--resume", "not a granjam pack checkpoint");
+    const int format = checkpoint_format(bytes);
+    if (format == 0) throw InputError("--resume", "not a granjam pack checkpoint (it does not begin as one)");
+    std::string_view body = bytes;
+    if (format >= 5) {
+      if (bytes.size() < kCheckpointDigestBytes) throw std::runtime_error("truncated data");
+      body = body.substr(0, bytes.size() - kCheckpointDigestBytes);
+      io::Sha256 digest;
+      digest.update(body);
+      const std::array<std::uint8_t, kCheckpointDigestBytes> sum = digest.digest();
+      if (std::memcmp(sum.data(), bytes.data() + body.size(), sum.size()) != 0)
+        throw std::runtime_error("its SHA-256 does not match its contents (the file was changed or cut short)");
+    }
+    const bool format1 = format == 1;
+    const bool format2 = format == 2;
+    const bool format3 = format == 3;
+    io::BinaryReader in(body);
+    (void)in.get_string();  // the magic, read above
     const auto dim = in.get<std::int32_t>();
     if (dim != D) throw InputError("--resume", fmt::format("the checkpoint is a {}D packing, not {}D", dim, D));
     const std::string difference = fingerprint_difference(in.get_string(), s.fingerprint(!format1), s.compression_only);
@@ -425,7 +458,8 @@ PackProtocol<D> PackProtocol<D>::resume(const PackProtocolSettings& s, const std
     return p;
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const InputError*>(&e)) throw;
-    throw InputError("--resume", fmt::format("the checkpoint is damaged: {}", e.what()));
+    throw InputError("--resume", fmt::format("the checkpoint is damaged: {}; start the run again without --resume",
+                                             e.what()));
   }
 }
 
