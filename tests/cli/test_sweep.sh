@@ -157,6 +157,34 @@ j = json.load(open(sys.argv[1]))
 assert sum(u["attempts"] for u in j["units"]) > 4, [(u["name"], u["attempts"]) for u in j["units"]]
 ' "$out" && passed=$((passed + 1)) || fail "no unit was interrupted by the kills"
 
+# --- SIGTERM (a scheduler's time limit) inside a unit: the unit's pack checkpoints, the sweep exits
+# 143 with the unit left running (not failed), and the rerun resumes it to the same bits.
+phase "SIGTERM and rerun"
+campaign termed termed
+"$granjam" sweep "$work/termed.toml" --quiet 2>"$err" &
+pid=$!
+for _ in $(seq 100); do
+  compgen -G "$work/termed/units/*.checkpoint" >/dev/null && break
+  sleep 0.05
+done
+kill -TERM "$pid" 2>/dev/null
+wait "$pid"
+rc=$?
+if [ "$rc" != 143 ] || ! grep -q "stopped by SIGTERM" "$err"; then
+  fail "sweep on SIGTERM: exit $rc (expected 143): $(tail -2 "$err")"
+elif ! gj sweep --status "$work/termed" --json >"$out" || ! $python -c '
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["failed"] == 0 and j["running"] == 1, [(u["name"], u["status"], u["message"]) for u in j["units"]]
+' "$out"; then
+  fail "sweep on SIGTERM: the stopped unit is not left running: $(head -c 400 "$out")"
+else
+  passed=$((passed + 1))
+fi
+gj sweep "$work/termed.toml" --quiet || fail "the rerun after SIGTERM exited $?"
+same_as_ref "$work/termed" "SIGTERM and rerun"
+done_once "$work/termed" "SIGTERM and rerun"
+
 # --- MPI: the same campaign on 3 ranks, and one rank killed
 if command -v mpirun >/dev/null && "$granjam" sweep --help | grep -q . && [ -n "$(ldd "$granjam" | grep -i libmpi)" ]; then
   root=()
