@@ -159,7 +159,13 @@ nlohmann::json rung_json(const RungResult& r) {
 template <int D>
 void run(PackCommandOptions& o) {
   const PackProtocolSettings s = validated_settings(o);
-  if (o.check) return;  // --check: every option is valid, nothing more
+  if (o.check) {  // --check: every option is valid, nothing more; with --resume the checkpoint too
+    if (o.resume) {
+      const PackProtocol<D> p = PackProtocol<D>::resume(s, read_whole_file(o.checkpoint_path()));
+      if (o.pack.jamming) require_rung_files<D>(o, p.results().size());
+    }
+    return;
+  }
   const PackOptions& po = o.pack;
   StopSignalScope stop_signals;  // SIGTERM, SIGINT: a checkpoint after this interval, then exit
   ProgressReporter report(o);
@@ -329,7 +335,7 @@ void register_pack(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--resume", o->resume, "continue from the checkpoint (same options as the killed run)");
   cmd->add_flag("--keep-ladder", o->keep_ladder, "keep every static packing of the --jamming ladder (OUTPUT.rungK.h5)");
-  cmd->add_flag("--check", o->check, "check every option and exit: nothing is computed or written");
+  cmd->add_flag("--check", o->check, "check every option (with --resume, the checkpoint too: its digest, settings and rung files) and exit: nothing is computed or written");
   cmd->callback([o] {
     apply_threads(o->threads);
     with_dimension(o->pack.dim, [&](auto d) { run<d()>(*o); });

@@ -489,6 +489,23 @@ for signal in TERM INT; do
     passed=$((passed + 1))
   fi
 done
+# --check --resume reads the checkpoint as the resume would, and runs nothing: a good one passes,
+# one of another gas or with a flipped byte is refused (before, --check never read it).
+if ! "$granjam" "${pack_args[@]}" -o "$work/stopped_INT.h5" --resume --check 2>"$err"; then
+  fail "pack --check --resume refused a good checkpoint: $(cat "$err")"
+else
+  passed=$((passed + 1))
+fi
+expect_error 2 "the checkpoint's gas was made with" "${other_seed[@]}" -o "$work/stopped_INT.h5" --resume --check
+"$python" -c '
+import sys
+p = sys.argv[1]
+b = bytearray(open(p, "rb").read())
+b[len(b) // 2] ^= 1
+open(p, "wb").write(b)
+' "$work/stopped_INT.h5.checkpoint"
+expect_error 2 "SHA-256 does not match" "${pack_args[@]}" -o "$work/stopped_INT.h5" --resume --check
+[ -e "$work/stopped_INT.h5" ] && fail "pack --check --resume wrote an output"
 if ! OMP_NUM_THREADS=2 "$granjam" "${pack_args[@]}" -o "$work/stopped_TERM.h5" --resume 2>"$err" >/dev/null; then
   fail "pack --resume after SIGTERM: $(cat "$err")"
 elif ! cmp -s "$work/whole.h5" "$work/stopped_TERM.h5"; then
