@@ -19,6 +19,7 @@
 #include "commands.hpp"
 #include "granjam/dynamics/engine.hpp"
 #include "granjam/dynamics/observables.hpp"
+#include "granjam/dynamics/time_step_advisor.hpp"
 #include "granjam/io/lammps_data.hpp"
 #include "granjam/io/packing_file.hpp"
 #include "granjam/material/validate.hpp"
@@ -162,7 +163,11 @@ template <int D>
 std::vector<nlohmann::json> run_dim(const BenchOptions& o) {
   std::string source;
   const io::LammpsData<D> packing = standard_packing<D>(o, source);
-  if (o.packing) require_packing_holds_neighbour_list<D>(o, packing);
+  if (o.packing) {
+    require_packing_holds_neighbour_list<D>(o, packing);
+    const double smallest = *std::min_element(packing.particles.radius.begin(), packing.particles.radius.end());
+    require_step_within_rayleigh_time("--time-step", o.time_step, kBenchMaterial, smallest);
+  }
   std::vector<nlohmann::json> runs;
   for (int threads : o.threads) {
 #ifdef _OPENMP
@@ -255,6 +260,8 @@ void register_bench(CLI::App& app) {
     if (o->packing && !std::filesystem::is_regular_file(*o->packing, ec))
       throw InputError("--packing", fmt::format("'{}' is not a file (a LAMMPS data file or a packing file)", *o->packing));
     if (!o->packing) {
+      // The standard grains' Rayleigh time bounds --time-step (a --packing's, once it is read).
+      require_step_within_rayleigh_time("--time-step", o->time_step, kBenchMaterial, kBenchRadius);
       const int widest = *std::max_element(o->dims.begin(), o->dims.end());
       require_grain_count("--n", static_cast<double>(o->n) * std::pow(static_cast<double>(o->tile), widest));
       require_creatable_directory("--cache", cache_directory(*o).string());

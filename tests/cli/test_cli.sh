@@ -36,6 +36,7 @@ expect_error 2 "--dim" bench --dim 4
 expect_error 2 "--n" bench --n 1
 expect_error 2 "--tile" bench --tile 0
 expect_error 2 "--rebuild-every" bench --rebuild-every -1
+expect_error 2 "--time-step: 1e-06 s exceeds the Rayleigh time" bench --time-step 1e-6 --n 100 --steps 10  # had run, then blown up
 expect_error 2 "/nonexistent/file.data" bench --dim 3 --packing /nonexistent/file.data
 expect_error 2 "--output" simulate --n 200 --steps 10 --quiet -o /nonexistent/dir/pack.h5
 expect_error 2 "--output" export /nonexistent.data -o /nonexistent/dir/x.xyz
@@ -163,6 +164,7 @@ else
 fi
 expect_error 2 "is a 2D packing file" bench --dim 3 --packing "$cache/s.h5" --steps 10
 expect_error 2 "--skin: the box of" bench --dim 2 --packing "$cache/s.h5" --steps 10 --skin 1  # was 'box: box length ...'
+expect_error 2 "--time-step: 1e-06 s exceeds the Rayleigh time" bench --dim 2 --packing "$cache/s.h5" --steps 10 --time-step 1e-6
 # info: the contact network of a packing file, as JSON (2D, mu = 0.3 from the file) and as text.
 if "$granjam" simulate --dim 2 --n 300 --steps 3000 --phi-init 0.4 --phi-final 0.8 --quiet -o "$cache/d2.h5" >/dev/null 2>"$err" &&
   "$granjam" info "$cache/d2.h5" --json >"$out" 2>>"$err" &&
