@@ -19,6 +19,37 @@ TALLY = Tally()
 check = TALLY.check
 
 
+def compare_values(f, values_path):
+    grains, contacts, box = {}, [], None
+    with open(values_path) as text:
+        for line in text:
+            kind, *fields = line.split()
+            if kind == "box":
+                box = np.array([float(v) for v in fields])
+            elif kind == "grain":
+                grains[int(fields[0])] = np.array([float(v) for v in fields[1:]])
+            elif kind == "contact":
+                contacts.append([float(v) for v in fields])
+    check(box is not None and np.array_equal(f["box/lengths"][()], box), "box/lengths equal the writer's")
+    ids = f["particles/id"][()]
+    check(sorted(grains) == list(ids), "the file holds every grain of the writer, in id order")
+    if sorted(grains) != list(ids):
+        return
+    ref = np.array([grains[int(i)] for i in ids])
+    for name, cols in (("particles/position", slice(0, 3)), ("particles/radius", 3), ("particles/mass", 4),
+                       ("particles/velocity", slice(5, 8)), ("particles/angular_velocity", slice(8, 11))):
+        check(np.array_equal(f[name][()], ref[:, cols]), f"{name} equals the writer's values bit for bit")
+    c = np.array(contacts)
+    check(c.shape[0] == f["contacts/normal_force"].shape[0], "as many contacts as the writer's")
+    if c.shape[0] != f["contacts/normal_force"].shape[0]:
+        return
+    check(np.array_equal(f["contacts/pairs"][()], c[:, 0:2].astype(np.uint32)), "contacts/pairs equal the writer's")
+    check(np.array_equal(f["contacts/normal_force"][()], c[:, 2]), "contacts/normal_force equals the writer's")
+    check(np.array_equal(f["contacts/tangential_force"][()], c[:, 3:6]), "contacts/tangential_force equals the writer's")
+    check(np.array_equal(f["contacts/sliding"][()], c[:, 6].astype(np.uint8)), "contacts/sliding equals the writer's")
+    check(np.any(c[:, 3:6] != 0.0) and np.any(ref[:, 5:11] != 0.0), "the compared forces and velocities are not all zero")
+
+
 def main(path):
     with h5py.File(path, "r") as f:
         dim = f.attrs["dim"]
@@ -59,6 +90,10 @@ def main(path):
         fn = f["contacts/normal_force"][()]
         ft = np.linalg.norm(f["contacts/tangential_force"][()], axis=1)
         check(np.all(ft <= 0.3 * fn * (1 + 1e-9)), "Coulomb: |F_t| <= 0.3 F_n")
+
+        # Every value, bit for bit, against the writer's own text dump (C++ %.17g, in the engine's
+        # grain order with ids): the file order is the id order, the contacts are in file rows.
+        compare_values(f, path + ".values.txt")
 
         mu = f.attrs["mu"]
         check(isinstance(mu, (float, np.floating)) and math.isinf(mu) and mu > 0, f"mu reads as float inf ({mu!r})")

@@ -594,6 +594,26 @@ TEST(packing_sample, write_for_h5py) {
   p.contacts = io::contacts_from_engine(e);
   p.metadata = sample_metadata();
   io::write_packing(target, p);
+  // Every value the file must hold, as text (%.17g round-trips a double exactly), from memory in
+  // the engine's own grain order: test_h5py_reads.py compares h5py's arrays with it by id.
+  std::ofstream values(std::string(target) + ".values.txt");
+  values << fmt::format("box {:.17g} {:.17g} {:.17g}\n", p.box.lengths()[0], p.box.lengths()[1], p.box.lengths()[2]);
+  for (std::size_t i = 0; i < p.particles.size(); ++i) {
+    const auto& x = p.particles.position[i];
+    const auto& v = p.particles.velocity[i];
+    const auto& w = p.particles.angular_velocity[i];
+    values << fmt::format("grain {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n",
+                          p.particles.id[i], x[0], x[1], x[2], p.particles.radius[i], p.particles.mass[i], v[0], v[1],
+                          v[2], w[0], w[1], w[2]);
+  }
+  for (std::size_t c = 0; c < p.contacts.size(); ++c) {
+    const auto& t = p.contacts.tangential_force[c];
+    values << fmt::format("contact {} {} {:.17g} {:.17g} {:.17g} {:.17g} {}\n", p.contacts.pairs[c][0],
+                          p.contacts.pairs[c][1], p.contacts.normal_force[c], t[0], t[1], t[2],
+                          static_cast<int>(p.contacts.sliding[c]));
+  }
+  values.close();
+  ASSERT_TRUE(values) << "could not write " << target << ".values.txt";
   std::cout << "[ info ] wrote " << target << ": " << p.particles.size() << " grains, " << p.contacts.size()
             << " contacts\n";
 }
