@@ -660,9 +660,15 @@ if [ -n "$(ls "$work" | grep -v '^z.csv$')" ]; then fail "theory left files: $(l
 rm -rf "$work"
 
 # The same seed gives the same bits; another thread count too.
-a=$("$granjam" simulate --n 400 --steps 300 --json --quiet --threads 1 | grep -v -E 'wall_seconds|per_second')
-b=$("$granjam" simulate --n 400 --steps 300 --json --quiet --threads 2 | grep -v -E 'wall_seconds|per_second')
-if [ "$a" = "$b" ] && [ -n "$a" ]; then passed=$((passed + 1)); else fail "simulate differs between 1 and 2 threads"; fi
+# Each run's exit code counts (a pipe into grep had hidden it).
+sim=(simulate --n 400 --steps 300 --json --quiet)
+if "$granjam" "${sim[@]}" --threads 1 >"$out" 2>"$err" && a=$(grep -v -E 'wall_seconds|per_second' "$out") &&
+  "$granjam" "${sim[@]}" --threads 2 >"$out" 2>>"$err" && b=$(grep -v -E 'wall_seconds|per_second' "$out") &&
+  [ "$a" = "$b" ] && [ -n "$a" ]; then
+  passed=$((passed + 1))
+else
+  fail "simulate failed, or differs between 1 and 2 threads: $(tail -n 2 "$err")"
+fi
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -237,7 +237,18 @@ void expect_static_frictional_packing_in_file(RelaxationMethod method) {
   const StaticState& st = p.last_result().state;
   EXPECT_TRUE(st.satisfies(s.criteria));
   EXPECT_EQ(st.contacts, f.contacts.size());
-  EXPECT_NEAR(st.pressure, s.pressures[0], s.criteria.pressure_tolerance * s.pressures[0]);
+  // The pressure from the file alone, by the virial of the contact forces (Love-Weber, at rest):
+  // p = sum_c |r_ij| F_n / (D V). The tangential force is normal to the branch vector r_ij and
+  // adds nothing. It must meet the target, as the code's own st.pressure claims.
+  double virial = 0.0, volume = 1.0;
+  for (std::size_t c = 0; c < f.contacts.size(); ++c) {
+    const auto [i, j] = f.contacts.pairs[c];
+    virial += norm(f.box.minimum_image(f.particles.position[j] - f.particles.position[i])) * f.contacts.normal_force[c];
+  }
+  for (int k = 0; k < D; ++k) volume *= f.box.lengths()[k];
+  const double file_pressure = virial / (D * volume);
+  EXPECT_NEAR(file_pressure, s.pressures[0], s.criteria.pressure_tolerance * s.pressures[0]);
+  EXPECT_NEAR(st.pressure, file_pressure, 1e-6 * file_pressure);
   EXPECT_NEAR(st.kinetic_ratio, kinetic_ratio, 0.01 * kinetic_ratio);
 }
 
