@@ -156,12 +156,24 @@ nlohmann::json rung_json(const RungResult& r) {
           {"steps", r.steps},                     {"inertial_number_max", r.max_inertial_number}};
 }
 
+/// The protocol resumed from --checkpoint; a refusal names the file.
+template <int D>
+PackProtocol<D> resume_from_checkpoint(const PackCommandOptions& o, const PackProtocolSettings& s) {
+  const std::string path = o.checkpoint_path();
+  const std::string bytes = read_whole_file(path);
+  try {
+    return PackProtocol<D>::resume(s, bytes);
+  } catch (const InputError& e) {
+    throw InputError(e.parameter(), fmt::format("'{}': {}", path, e.what()));
+  }
+}
+
 template <int D>
 void run(PackCommandOptions& o) {
   const PackProtocolSettings s = validated_settings(o);
   if (o.check) {  // --check: every option is valid, nothing more; with --resume the checkpoint too
     if (o.resume) {
-      const PackProtocol<D> p = PackProtocol<D>::resume(s, read_whole_file(o.checkpoint_path()));
+      const PackProtocol<D> p = resume_from_checkpoint<D>(o, s);
       if (o.pack.jamming) require_rung_files<D>(o, p.results().size());
     }
     return;
@@ -174,7 +186,7 @@ void run(PackCommandOptions& o) {
 
   std::unique_ptr<PackProtocol<D>> protocol;
   if (o.resume) {
-    protocol = std::make_unique<PackProtocol<D>>(PackProtocol<D>::resume(s, read_whole_file(checkpoint_path)));
+    protocol = std::make_unique<PackProtocol<D>>(resume_from_checkpoint<D>(o, s));
     if (po.jamming) require_rung_files<D>(o, protocol->results().size());
     report.resumed(protocol->wall_seconds_before_resume(), protocol->steps());
     report.say(fmt::format("resumed from '{}' at step {} ({:.0f} s of wall time before)", checkpoint_path,

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <iterator>
 #include <map>
 #include <optional>
-#include <cstring>
 #include <sstream>
 #include <string_view>
 
