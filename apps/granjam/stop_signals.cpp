@@ -1,5 +1,7 @@
 #include "stop_signals.hpp"
 
+#include <utility>
+
 #include <fmt/format.h>
 
 namespace granjam::cli {
@@ -22,8 +24,13 @@ struct sigaction recording_action() {
 StopSignalScope::StopSignalScope() {
   g_recorded_signal = 0;
   const struct sigaction a = recording_action();
-  sigaction(SIGTERM, &a, &old_term_);
-  sigaction(SIGINT, &a, &old_int_);
+  // A signal ignored when the scope begins stays ignored: a shell starts background jobs with
+  // SIGINT ignored (so that Ctrl-C reaches only the foreground), and nohup-like launchers do
+  // the same; catching it would stop such a job on the terminal's Ctrl-C.
+  for (auto [signal, old] : {std::pair{SIGTERM, &old_term_}, std::pair{SIGINT, &old_int_}}) {
+    sigaction(signal, nullptr, old);
+    if (old->sa_handler != SIG_IGN) sigaction(signal, &a, nullptr);
+  }
 }
 
 StopSignalScope::~StopSignalScope() {

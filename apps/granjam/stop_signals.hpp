@@ -11,9 +11,9 @@
 
 namespace granjam::cli {
 
-/// While it lives, SIGTERM and SIGINT are recorded instead of ending the process; a second one of
-/// the same kind ends it at once (SA_RESETHAND), so a run that does not come to a safe point can
-/// still be stopped. On leaving the scope the previous handlers come back, and a signal that was
+/// While it lives, SIGTERM and SIGINT are recorded instead of ending the process (unless the
+/// process was started with them ignored: they stay ignored); a second one of the same kind ends
+/// it at once (SA_RESETHAND), so a run that does not come to a safe point can still be stopped. On leaving the scope the previous handlers come back, and a signal that was
 /// recorded but not taken is raised again, so that it has its usual effect.
 class StopSignalScope {
  public:

@@ -476,8 +476,11 @@ fi
 # default action lost the work since the last checkpoint (here none: --checkpoint-every 1000).
 # The resume writes the bytes of the uninterrupted run.
 for signal in TERM INT; do
+  # Job control on: a background job of a script starts with SIGINT ignored, which pack keeps.
+  set -m
   OMP_NUM_THREADS=1 "$granjam" "${pack_args[@]}" -o "$work/stopped_$signal.h5" --checkpoint-every 1000 2>"$err" &
   pid=$!
+  set +m
   sleep 1
   kill -s "$signal" "$pid"
   wait "$pid"
@@ -508,6 +511,18 @@ open(p, "wb").write(b)
 ' "$work/stopped_INT.h5.checkpoint"
 expect_error 2 "SHA-256 does not match" "${pack_args[@]}" -o "$work/stopped_INT.h5" --resume --check
 [ -e "$work/stopped_INT.h5" ] && fail "pack --check --resume wrote an output"
+# Started with SIGINT ignored (a script's background job without job control), pack leaves it
+# ignored: it is not stopped by a terminal's Ctrl-C meant for the foreground.
+OMP_NUM_THREADS=1 "$granjam" "${pack_args[@]}" -o "$work/ignored.h5" --checkpoint-every 1000 2>"$err" &
+pid=$!
+sleep 0.5
+if ! kill -s INT "$pid"; then
+  fail "pack ended before the SIGINT meant to be ignored"
+elif ! wait "$pid" || ! cmp -s "$work/whole.h5" "$work/ignored.h5"; then
+  fail "pack started with SIGINT ignored was stopped by it: $(cat "$err")"
+else
+  passed=$((passed + 1))
+fi
 if ! OMP_NUM_THREADS=2 "$granjam" "${pack_args[@]}" -o "$work/stopped_TERM.h5" --resume 2>"$err" >/dev/null; then
   fail "pack --resume after SIGTERM: $(cat "$err")"
 elif ! cmp -s "$work/whole.h5" "$work/stopped_TERM.h5"; then
