@@ -168,6 +168,27 @@ PackProtocol<D> resume_from_checkpoint(const PackCommandOptions& o, const PackPr
   }
 }
 
+/// Where a checkpoint stands (pack --check --resume): the state it resumes from, as the progress
+/// line gives it, and the wall time so far; JSON with --json.
+template <int D>
+void report_checkpoint(const PackCommandOptions& o, const PackProtocol<D>& p, std::size_t rungs) {
+  const PackProgress g = p.progress();
+  const char* stage = p.finished() ? "done" : g.stage == PackStage::compression ? "compression" : "relaxation";
+  if (o.json) {
+    print_json({{"checkpoint", o.checkpoint_path()}, {"resumable", true}, {"stage", stage}, {"rung", g.rung + 1},
+                {"rungs", rungs}, {"rungs_done", p.results().size()}, {"target_pressure", g.target_pressure},
+                {"pressure", g.pressure}, {"phi", g.phi}, {"z_all", g.z_all}, {"kinetic_ratio", g.kinetic_ratio},
+                {"steps", g.steps}, {"time_step", g.time_step}, {"wall_seconds", p.wall_seconds_before_resume()}});
+    return;
+  }
+  std::cout << fmt::format("'{}' resumes with these options: rung {}/{} (target {:.4g} {}) {}, {} rung(s) done: p "
+                           "{:.4g}, phi {:.5f}, z_all {:.3f}, KE/U {:.2g}, step {}, dt {:.3g} s, {:.0f} s of wall time "
+                           "so far\n",
+                           o.checkpoint_path(), g.rung + 1, rungs, g.target_pressure, o.pack.pressure_unit(), stage,
+                           p.results().size(), g.pressure, g.phi, g.z_all, g.kinetic_ratio, g.steps, g.time_step,
+                           p.wall_seconds_before_resume());
+}
+
 template <int D>
 void run(PackCommandOptions& o) {
   const PackProtocolSettings s = validated_settings(o);
@@ -175,6 +196,7 @@ void run(PackCommandOptions& o) {
     if (o.resume) {
       const PackProtocol<D> p = resume_from_checkpoint<D>(o, s);
       if (o.pack.jamming) require_rung_files<D>(o, p.results().size());
+      report_checkpoint(o, p, s.pressures.size());
     }
     return;
   }
@@ -347,7 +369,7 @@ void register_pack(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--resume", o->resume, "continue from the checkpoint (same options as the killed run)");
   cmd->add_flag("--keep-ladder", o->keep_ladder, "keep every static packing of the --jamming ladder (OUTPUT.rungK.h5)");
-  cmd->add_flag("--check", o->check, "check every option (with --resume, the checkpoint too: its digest, settings and rung files) and exit: nothing is computed or written");
+  cmd->add_flag("--check", o->check, "check every option and exit, nothing computed or written; with --resume, the checkpoint too (its digest, settings and rung files), and print where it stands");
   cmd->callback([o] {
     apply_threads(o->threads);
     with_dimension(o->pack.dim, [&](auto d) { run<d()>(*o); });

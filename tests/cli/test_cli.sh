@@ -496,8 +496,18 @@ for signal in TERM INT; do
 done
 # --check --resume reads the checkpoint as the resume would, and runs nothing: a good one passes,
 # one of another gas or with a flipped byte is refused (before, --check never read it).
-if ! "$granjam" "${pack_args[@]}" -o "$work/stopped_INT.h5" --resume --check 2>"$err"; then
+# It says where the checkpoint stands: its rung, stage and step, as text and as JSON.
+if ! "$granjam" "${pack_args[@]}" -o "$work/stopped_INT.h5" --resume --check >"$out" 2>"$err"; then
   fail "pack --check --resume refused a good checkpoint: $(cat "$err")"
+elif ! grep -q "stopped_INT.h5.checkpoint' resumes with these options: rung 1/1 (target 5e+05 Pa) [a-z]*, 0 rung(s) done: .* step [1-9]" "$out"; then
+  fail "pack --check --resume does not say where the checkpoint stands: $(cat "$out")"
+elif ! "$granjam" "${pack_args[@]}" -o "$work/stopped_INT.h5" --resume --check --json >"$out" 2>"$err" || ! "$python" -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["resumable"] and d["stage"] in ("compression", "relaxation") and d["steps"] > 0 and d["rungs"] == 1, d
+assert d["target_pressure"] == 5e5 and 0.5 < d["phi"] < 0.7, d
+' "$out"; then
+  fail "pack --check --resume --json: $(cat "$err") $(head -c 300 "$out")"
 else
   passed=$((passed + 1))
 fi
