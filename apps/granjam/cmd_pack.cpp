@@ -145,7 +145,7 @@ class ProgressReporter {
   PackProgressMeter meter_;
 };
 
-nlohmann::json rung_json(const RungResult& r) {
+nlohmann::json rung_json(const RungResult& r, const RungStepAccount& a) {
   const StaticState& s = r.state;
   return {{"target_pressure", r.target_pressure}, {"pressure", s.pressure},
           {"phi", s.phi},                         {"z", s.z},
@@ -153,7 +153,9 @@ nlohmann::json rung_json(const RungResult& r) {
           {"force_residual", s.force_residual},   {"torque_residual", s.torque_residual},
           {"kinetic_ratio", s.kinetic_ratio},     {"pressure_error", s.pressure_error},
           {"contacts", s.contacts},               {"sliding_contacts", s.sliding},
-          {"steps", r.steps},                     {"inertial_number_max", r.max_inertial_number}};
+          {"steps", r.steps},                     {"inertial_number_max", r.max_inertial_number},
+          {"steps_compressing", a.compressing},   {"steps_at_rest", a.at_rest},
+          {"recompressions", a.recompressions},   {"step_account_complete", a.complete}};
 }
 
 /// The protocol resumed from --checkpoint; a refusal names the file.
@@ -272,7 +274,7 @@ void run(PackCommandOptions& o) {
                             {"rattler_min_contacts", s.criteria.rattler_min_contacts},
                             {"inertial_number_bound", s.inertial_number},
                             {"time_step_fixed", s.time_step ? nlohmann::json(*s.time_step) : nlohmann::json(nullptr)}};
-  for (const RungResult& r : results) summary["ladder"].push_back(rung_json(r));
+  for (std::size_t k = 0; k < results.size(); ++k) summary["ladder"].push_back(rung_json(results[k], result.step_accounts[k]));
 
   if (result.jamming_point) {
     if (!o.keep_ladder)

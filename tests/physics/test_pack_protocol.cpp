@@ -97,6 +97,19 @@ void expect_same_bits(const PackProtocol<D>& whole, const PackProtocol<D>& resum
   EXPECT_EQ(whole.engine().time_step(), resumed.engine().time_step());
 }
 
+/// The rungs' step accounts of a resumed run (format 5) against an uninterrupted one's.
+template <int D>
+void expect_same_step_accounts(const PackProtocol<D>& whole, const PackProtocol<D>& resumed) {
+  ASSERT_EQ(whole.step_accounts().size(), resumed.step_accounts().size());
+  for (std::size_t k = 0; k < whole.step_accounts().size(); ++k) {
+    const RungStepAccount &a = whole.step_accounts()[k], &b = resumed.step_accounts()[k];
+    EXPECT_EQ(a.compressing, b.compressing) << "rung " << k;
+    EXPECT_EQ(a.at_rest, b.at_rest) << "rung " << k;
+    EXPECT_EQ(a.recompressions, b.recompressions) << "rung " << k;
+    EXPECT_TRUE(b.complete) << "rung " << k;
+  }
+}
+
 template <typename T>
 class pack_protocol : public ::testing::Test {};
 TYPED_TEST_SUITE(pack_protocol, testing_support::Dimensions, testing_support::DimensionName);
@@ -318,6 +331,7 @@ TYPED_TEST(pack_protocol, resume_inside_a_fire_relaxation_ends_with_the_same_bit
     const PackProtocol<D> resumed = run_to_end(PackProtocol<D>::resume(s, first.checkpoint()));
 
     expect_same_bits(whole, resumed);
+    expect_same_step_accounts(whole, resumed);
   }
 }
 
@@ -334,7 +348,58 @@ TYPED_TEST(pack_protocol, resumed_checkpoint_ends_with_the_same_bits) {
   const PackProtocol<D> resumed = run_to_end(PackProtocol<D>::resume(s, bytes));
 
   expect_same_bits(whole, resumed);
+  expect_same_step_accounts(whole, resumed);
   EXPECT_EQ(whole.last_result().state.z, resumed.last_result().state.z);
+}
+
+// Where the steps went: each rung's account, kept by the protocol, against a tally the test keeps
+// from outside, interval by interval (the box's strain rate and the stage after each advance()),
+// and every step of the run in exactly one rung's account. A --jamming ladder at mu = 0 near
+// jamming, where the rest stage does go back to compression.
+TYPED_TEST(pack_protocol, step_accounts_match_a_tally_of_the_intervals) {
+  constexpr int D = TypeParam::value;
+  PackProtocolSettings s = settings<D>(0.0, 3e-7);
+  s.pressures = {reduced_pressure<D>(3e-7), reduced_pressure<D>(1e-6)};
+  s.compression_only = true;
+  PackProtocol<D> p(s, small_gas<D>(120, 9));
+  std::vector<RungStepAccount> tally(1);
+  PackStage last = PackStage::compression;
+  while (!p.finished()) {
+    ASSERT_FALSE(p.step_cap_reached());
+    const bool rung_done = p.advance();
+    const PackProgress g = p.progress();
+    // A finished rung ends in a rest interval (the static check needs a box at rest); then the
+    // next rung has begun, in compression.
+    const PackStage stage = rung_done ? PackStage::relaxation : g.stage;
+    RungStepAccount& t = tally.back();
+    if (last == PackStage::relaxation && stage == PackStage::compression) ++t.recompressions;
+    (g.strain_rate != 0.0 ? t.compressing : t.at_rest) += s.control_interval;
+    last = stage;
+    if (rung_done) {
+      tally.emplace_back();
+      last = PackStage::compression;
+    }
+  }
+  tally.pop_back();
+  ASSERT_EQ(p.step_accounts().size(), s.pressures.size());
+  ASSERT_EQ(tally.size(), s.pressures.size());
+  std::uint64_t previous = 0, counted = 0, recompressions = 0;
+  for (std::size_t k = 0; k < tally.size(); ++k) {
+    SCOPED_TRACE(::testing::Message() << "rung " << k);
+    const RungStepAccount& a = p.step_accounts()[k];
+    EXPECT_EQ(a.compressing, tally[k].compressing);
+    EXPECT_EQ(a.at_rest, tally[k].at_rest);
+    EXPECT_EQ(a.recompressions, tally[k].recompressions);
+    EXPECT_TRUE(a.complete);
+    EXPECT_EQ(a.compressing + a.at_rest, p.results()[k].steps - previous);
+    EXPECT_GT(a.compressing, 0u);
+    EXPECT_GT(a.at_rest, 0u);
+    previous = p.results()[k].steps;
+    counted += a.compressing + a.at_rest;
+    recompressions += a.recompressions;
+  }
+  EXPECT_EQ(counted, p.steps());
+  EXPECT_GT(recompressions, 0u);  // near jamming the first rung goes back to compression
 }
 
 // Checkpoints of formats 1 to 3 still resume: made here from a format-4 checkpoint by the older
@@ -354,9 +419,13 @@ TEST(pack_protocol_resume, format_1_2_and_3_checkpoints_resume_with_the_same_bit
   const std::size_t header = 8 + magic5.size() + 4 + 8 + s.fingerprint().size() + 8 + s.gas_origin.size();
   ASSERT_EQ(v5.substr(8, magic5.size()), magic5);
   constexpr std::size_t kDigest = 32;  // format 5's trailing SHA-256
+  // Format 5's step accounts before it: a count (no rung finished yet) and the current rung's
+  // three counters and flag.
+  constexpr std::size_t kStepAccounts = 8 + 3 * 8 + 1;
   constexpr std::size_t kWallField = 8;
   constexpr std::size_t kFireFields = 1 + 4 * 8;  // active flag, alpha, step factor, two counters
-  const std::string body = v5.substr(header, v5.size() - header - kDigest);
+  ASSERT_TRUE(first.results().empty());
+  const std::string body = v5.substr(header, v5.size() - header - kStepAccounts - kDigest);
   // Format 4: format 5 without the digest.
   io::BinaryWriter v4w;
   v4w.put_string("granjam pack checkpoint, format 4");
@@ -376,8 +445,13 @@ TEST(pack_protocol_resume, format_1_2_and_3_checkpoints_resume_with_the_same_bit
   other_gas.gas_origin = "--n 200 --seed 5";
   expect_same_bits(whole, run_to_end(PackProtocol<3>::resume(other_gas, bytes3)));
   EXPECT_EQ(PackProtocol<3>::resume(s, bytes3).wall_seconds_before_resume(), 12.5);
-  // Format 4 resumes only under the gas it was made from.
-  expect_same_bits(whole, run_to_end(PackProtocol<3>::resume(s, v4)));
+  // Format 4 resumes only under the gas it was made from; its step accounts count from the resume.
+  const PackProtocol<3> resumed4 = run_to_end(PackProtocol<3>::resume(s, v4));
+  expect_same_bits(whole, resumed4);
+  ASSERT_EQ(resumed4.step_accounts().size(), whole.step_accounts().size());
+  EXPECT_FALSE(resumed4.step_accounts()[0].complete);
+  EXPECT_EQ(resumed4.step_accounts()[0].compressing + resumed4.step_accounts()[0].at_rest, whole.steps() - 100 * s.control_interval);
+  EXPECT_TRUE(whole.step_accounts()[0].complete);
   EXPECT_THROW((void)PackProtocol<3>::resume(other_gas, v4), InputError);
   io::BinaryWriter v2;
   v2.put_string("granjam pack checkpoint, format 2");
@@ -469,7 +543,9 @@ TEST(pack_protocol_resume, a_larger_step_budget_resumes_with_the_same_bits) {
   old.put_string(magic);
   old.put<std::int32_t>(3);
   old.put_string(legacy);
-  const std::string legacy_bytes = old.bytes() + bytes.substr(header, bytes.size() - header - 32);  // no digest
+  // Format 4 (its magic above): without format 5's step accounts (no rung finished: 8 + 25 bytes) and digest.
+  ASSERT_TRUE(capped.results().empty());
+  const std::string legacy_bytes = old.bytes() + bytes.substr(header, bytes.size() - header - 33 - 32);
   expect_same_bits(whole, run_to_end(PackProtocol<3>::resume(s, legacy_bytes)));
   // Its other fields are still compared.
   PackProtocolSettings other = s;

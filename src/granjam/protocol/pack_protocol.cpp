@@ -24,8 +24,9 @@ namespace granjam {
 namespace {
 
 // The checkpoint formats, newest first; each older one still resumes.
-//   5: a SHA-256 of every byte before it at the end, so that a changed or cut file is refused
-//      (format 4 and older resume without that check);
+//   5: the rungs' step accounts (RungStepAccount) after the wall-clock seconds, and a SHA-256 of
+//      every byte before it at the end, so that a changed or cut file is refused (format 4 and
+//      older resume without that check, and with accounts marked incomplete);
 //   4: the gas's origin (PackProtocolSettings::gas_origin) after the fingerprint;
 //   3: the wall-clock seconds of the run so far (format 2 resumes with no earlier wall time);
 //   2: the relaxation method and FIRE's state (format 1 resumes as damped relaxation state, FIRE
@@ -47,6 +48,25 @@ int checkpoint_format(std::string_view bytes) {
       return format;
   }
   return 0;
+}
+
+/// A rung's step account field by field (no padding bytes in the checkpoint).
+void put_step_account(io::BinaryWriter& out, const RungStepAccount& a) {
+  out.put(a.compressing);
+  out.put(a.at_rest);
+  out.put(a.recompressions);
+  out.put<std::uint8_t>(a.complete ? 1 : 0);
+}
+
+RungStepAccount get_step_account(io::BinaryReader& in) {
+  RungStepAccount a;
+  in.get(a.compressing);
+  in.get(a.at_rest);
+  in.get(a.recompressions);
+  const auto complete = in.get<std::uint8_t>();
+  if (complete > 1) throw std::runtime_error("a step account's flag is neither 0 nor 1");
+  a.complete = complete == 1;
+  return a;
 }
 
 /// The option of each fingerprint field, for the message of a refused resume. "max" (the step
@@ -292,6 +312,7 @@ bool PackProtocol<D>::advance() {
   last_pressure_ = pressure;
   const double error = controller_.relative_error(pressure);
   const double tolerance = settings_.criteria.pressure_tolerance;
+  const PackStage stage_before = stage_;
   if (settings_.compression_only) {
     // Hysteresis with a settling gate (protocol/jamming_stage_rule.hpp). Recompressing on every
     // dip below (1 - tol) p_t made a frictionless packing near jamming chatter: each short burst
@@ -306,6 +327,8 @@ bool PackProtocol<D>::advance() {
   }
   const double edot = controller_.strain_rate(pressure);
   engine_.box().set_isotropic_strain_rate(edot);
+  if (stage_before == PackStage::relaxation && stage_ == PackStage::compression) ++rung_account_.recompressions;
+  (edot != 0.0 ? rung_account_.compressing : rung_account_.at_rest) += settings_.control_interval;
   // FIRE only in a box at rest: it relaxes the packing at this volume.
   set_fire_active(settings_.relaxation == RelaxationMethod::fire && stage_ == PackStage::relaxation && edot == 0.0);
   if (pressure >= 0.5 * target)
@@ -331,6 +354,8 @@ bool PackProtocol<D>::advance() {
   r.max_inertial_number = max_inertial_number_;
   r.background_damping = rung_damping_;
   results_.push_back(r);
+  step_accounts_.push_back(rung_account_);
+  rung_account_ = RungStepAccount{};
   ++rung_;
   if (rung_ == settings_.pressures.size()) {
     stage_ = PackStage::done;
@@ -378,6 +403,9 @@ std::string PackProtocol<D>::checkpoint(double wall_seconds) const {
   out.put(fire_active_);
   fire_.save(out);
   out.put(wall_seconds);
+  out.put<std::uint64_t>(step_accounts_.size());
+  for (const RungStepAccount& a : step_accounts_) put_step_account(out, a);
+  put_step_account(out, rung_account_);
   io::Sha256 digest;
   digest.update(out.bytes());
   const std::array<std::uint8_t, kCheckpointDigestBytes> sum = digest.digest();
@@ -438,7 +466,17 @@ PackProtocol<D> PackProtocol<D>::resume(const PackProtocolSettings& s, const std
       fire.load(in);
     }
     if (!format1 && !format2) in.get(p.wall_seconds_before_);
-    if (!in.at_end() || p.rung_ > s.pressures.size()) throw std::runtime_error("trailing or inconsistent data");
+    if (format >= 5) {
+      const auto finished_rungs = in.get<std::uint64_t>();
+      if (finished_rungs != p.results_.size()) throw std::runtime_error("inconsistent step accounts");
+      for (std::uint64_t k = 0; k < finished_rungs; ++k) p.step_accounts_.push_back(get_step_account(in));
+      p.rung_account_ = get_step_account(in);
+    } else {  // counted only from here on
+      p.step_accounts_.assign(p.results_.size(), RungStepAccount{0, 0, 0, false});
+      p.rung_account_ = RungStepAccount{0, 0, 0, false};
+    }
+    if (!in.at_end() || p.rung_ > s.pressures.size() || p.step_accounts_.size() != p.results_.size())
+      throw std::runtime_error("trailing or inconsistent data");
     if (!(p.wall_seconds_before_ >= 0.0) || !std::isfinite(p.wall_seconds_before_))
       throw std::runtime_error(fmt::format("wall-clock seconds {} (must be finite and >= 0)", p.wall_seconds_before_));
     if (p.stage_ != PackStage::done) {

@@ -75,6 +75,18 @@ struct RungResult {
 };
 
 
+/// Where a rung's steps went: intervals with the box compressing (edot != 0) and at rest, and
+/// how often the protocol went back from rest to compression (jamming_stage_rule.hpp). Counted
+/// from the end of the previous rung (the gas, for the first); not part of the dynamics.
+struct RungStepAccount {
+  std::uint64_t compressing = 0;
+  std::uint64_t at_rest = 0;
+  std::uint64_t recompressions = 0;
+  /// False when the run resumed from a checkpoint of format 4 or older, which did not count:
+  /// the numbers then hold only the steps since that resume.
+  bool complete = true;
+};
+
 /// What a progress report shows.
 struct PackProgress {
   PackStage stage = PackStage::compression;
@@ -113,6 +125,10 @@ class PackProtocol {
   const Engine<D>& engine() const { return engine_; }
   const std::vector<RungResult>& results() const { return results_; }
   const RungResult& last_result() const { return results_.back(); }
+  /// One account per finished rung, in the order of results().
+  const std::vector<RungStepAccount>& step_accounts() const { return step_accounts_; }
+  /// The account of the rung under way.
+  const RungStepAccount& rung_account() const { return rung_account_; }
   PackProgress progress() const;
   std::uint64_t steps() const { return steps_; }
   double gas_max_overlap() const { return gas_max_overlap_; }
@@ -147,6 +163,8 @@ class PackProtocol {
   bool fire_active_ = false;
   FireRelaxation fire_;
   std::vector<RungResult> results_;
+  std::vector<RungStepAccount> step_accounts_;
+  RungStepAccount rung_account_;  ///< of the rung under way
 };
 
 extern template class PackProtocol<2>;

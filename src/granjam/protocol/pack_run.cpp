@@ -163,7 +163,7 @@ io::PackingMetadata pack_metadata(const PackOptions& o, const PackProtocolSettin
   return md;
 }
 
-void add_rung_metadata(io::PackingMetadata& md, const RungResult& r, bool reached) {
+void add_rung_metadata(io::PackingMetadata& md, const RungResult& r, const RungStepAccount& account, bool reached) {
   const StaticState& s = r.state;
   md.numbers["target_pressure"] = r.target_pressure;
   md.numbers["pressure"] = s.pressure;
@@ -179,6 +179,10 @@ void add_rung_metadata(io::PackingMetadata& md, const RungResult& r, bool reache
   md.numbers["background_damping"] = r.background_damping;
   md.numbers["simulated_time"] = r.simulated_time;
   md.integers["steps"] = static_cast<std::int64_t>(r.steps);
+  md.integers["steps_compressing"] = static_cast<std::int64_t>(account.compressing);
+  md.integers["steps_at_rest"] = static_cast<std::int64_t>(account.at_rest);
+  md.integers["recompressions"] = static_cast<std::int64_t>(account.recompressions);
+  md.integers["step_account_complete"] = account.complete ? 1 : 0;
   md.integers["static_reached"] = reached ? 1 : 0;
 }
 
@@ -279,7 +283,7 @@ PackResult<D> run_pack(PackProtocol<D>& protocol, const PackOptions& o, const Pa
       partial.target_pressure = s.pressures[protocol.results().size()];
       partial.state = measure_static_state(protocol.engine(), s.criteria, partial.target_pressure);
       partial.steps = protocol.steps();
-      add_rung_metadata(failed, partial, false);
+      add_rung_metadata(failed, partial, protocol.rung_account(), false);
       out.packing = packing_of(protocol.engine(), failed);
       out.converged = false;
       out.failure = fmt::format(
@@ -288,6 +292,7 @@ PackResult<D> run_pack(PackProtocol<D>& protocol, const PackOptions& o, const Pa
           partial.target_pressure, o.pressure_unit(), s.max_steps, partial.state.force_residual,
           partial.state.kinetic_ratio, partial.state.pressure_error);
       out.ladder = protocol.results();
+      out.step_accounts = protocol.step_accounts();
       out.steps = protocol.steps();
       return out;
     }
@@ -299,7 +304,7 @@ PackResult<D> run_pack(PackProtocol<D>& protocol, const PackOptions& o, const Pa
                               r.state.rattler_fraction, r.steps));
       if (o.jamming) {
         io::PackingMetadata rung_md = md;
-        add_rung_metadata(rung_md, r, true);
+        add_rung_metadata(rung_md, r, protocol.step_accounts().back(), true);
         io::Packing<D> rung = packing_of(protocol.engine(), std::move(rung_md));
         const std::size_t k = protocol.results().size() - 1;
         if (hooks.rung_reached) hooks.rung_reached(k, rung);
@@ -311,9 +316,10 @@ PackResult<D> run_pack(PackProtocol<D>& protocol, const PackOptions& o, const Pa
 
   const std::vector<RungResult>& results = protocol.results();
   out.ladder = results;
+  out.step_accounts = protocol.step_accounts();
   out.steps = protocol.steps();
   if (!o.jamming) {
-    add_rung_metadata(md, results.back(), true);
+    add_rung_metadata(md, results.back(), protocol.step_accounts().back(), true);
     out.packing = packing_of(protocol.engine(), std::move(md));
     return out;
   }

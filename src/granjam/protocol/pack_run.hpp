@@ -86,8 +86,9 @@ PackProtocolSettings validated_pack_settings(const PackOptions& o);
 
 /// Root attributes common to every packing granjam pack writes.
 io::PackingMetadata pack_metadata(const PackOptions& o, const PackProtocolSettings& s);
-/// Attributes of one static packing of the ladder (reached = 0: the state at the step cap).
-void add_rung_metadata(io::PackingMetadata& md, const RungResult& r, bool reached);
+/// Attributes of one static packing of the ladder (reached = 0: the state at the step cap), with
+/// where its steps went (steps_compressing, steps_at_rest, recompressions, step_account_complete).
+void add_rung_metadata(io::PackingMetadata& md, const RungResult& r, const RungStepAccount& account, bool reached);
 
 /// The engine's state as a packing (grains in the engine's order; writing sorts them by id).
 template <int D>
@@ -154,6 +155,7 @@ struct PackResult {
   bool converged = true;
   std::string failure;  ///< when !converged: what was reached and the option to change
   std::vector<RungResult> ladder;
+  std::vector<RungStepAccount> step_accounts;  ///< one per rung of the ladder
   std::optional<JammingPoint> jamming_point;
   std::uint64_t steps = 0;
 };
