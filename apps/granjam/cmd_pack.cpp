@@ -175,20 +175,29 @@ PackProtocol<D> resume_from_checkpoint(const PackCommandOptions& o, const PackPr
 template <int D>
 void report_checkpoint(const PackCommandOptions& o, const PackProtocol<D>& p, std::size_t rungs) {
   const PackProgress g = p.progress();
+  const RungStepAccount& a = p.rung_account();
+  const std::string account =
+      a.compressing + a.at_rest == 0 && !a.complete
+          ? std::string("no step account (a checkpoint of format 4 or older)")
+          : fmt::format("this rung{}: {} steps compressing, {} at rest, {} recompression(s)",
+                        a.complete ? "" : " since a resume from an older checkpoint", a.compressing, a.at_rest,
+                        a.recompressions);
   const char* stage = p.finished() ? "done" : g.stage == PackStage::compression ? "compression" : "relaxation";
   if (o.json) {
     print_json({{"checkpoint", o.checkpoint_path()}, {"resumable", true}, {"stage", stage}, {"rung", g.rung + 1},
                 {"rungs", rungs}, {"rungs_done", p.results().size()}, {"target_pressure", g.target_pressure},
                 {"pressure", g.pressure}, {"phi", g.phi}, {"z_all", g.z_all}, {"kinetic_ratio", g.kinetic_ratio},
-                {"steps", g.steps}, {"time_step", g.time_step}, {"wall_seconds", p.wall_seconds_before_resume()}});
+                {"steps", g.steps}, {"time_step", g.time_step}, {"wall_seconds", p.wall_seconds_before_resume()},
+                {"rung_steps_compressing", a.compressing}, {"rung_steps_at_rest", a.at_rest},
+                {"rung_recompressions", a.recompressions}, {"rung_step_account_complete", a.complete}});
     return;
   }
   std::cout << fmt::format("'{}' resumes with these options: rung {}/{} (target {:.4g} {}) {}, {} rung(s) done: p "
                            "{:.4g}, phi {:.5f}, z_all {:.3f}, KE/U {:.2g}, step {}, dt {:.3g} s, {:.0f} s of wall time "
-                           "so far\n",
+                           "so far; {}\n",
                            o.checkpoint_path(), g.rung + 1, rungs, g.target_pressure, o.pack.pressure_unit(), stage,
                            p.results().size(), g.pressure, g.phi, g.z_all, g.kinetic_ratio, g.steps, g.time_step,
-                           p.wall_seconds_before_resume());
+                           p.wall_seconds_before_resume(), account);
 }
 
 template <int D>

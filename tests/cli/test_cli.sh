@@ -506,6 +506,8 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 assert d["resumable"] and d["stage"] in ("compression", "relaxation") and d["steps"] > 0 and d["rungs"] == 1, d
 assert d["target_pressure"] == 5e5 and 0.5 < d["phi"] < 0.7, d
+# The rung under way is the first: its account holds every step so far.
+assert d["rung_step_account_complete"] and d["rung_steps_compressing"] + d["rung_steps_at_rest"] == d["steps"], d
 ' "$out"; then
   fail "pack --check --resume --json: $(cat "$err") $(head -c 300 "$out")"
 else
