@@ -109,6 +109,12 @@ std::string read_whole_file(const std::string& path) {
   return s.str();
 }
 
+/// A stage as the progress line and the checkpoint report name it.
+const char* stage_name(PackStage stage) {
+  if (stage == PackStage::done) return "done";
+  return stage == PackStage::compression ? "compression" : "relaxation";
+}
+
 /// Progress on stderr every few seconds, with an estimate of the time left in the stage.
 class ProgressReporter {
  public:
@@ -129,7 +135,7 @@ class ProgressReporter {
         "pack: rung {}/{} (target {:.4g} {}) {}: p {:.4g}, phi {:.5f}, z_all {:.3f}, KE/U {:.2g}, step {}, dt {:.3g} s, "
         "{:.0f} steps/s, elapsed {:.0f} s, ETA {}\n",
         g.rung + 1, rungs, g.target_pressure, o_.pack.pressure_unit(),
-        g.stage == PackStage::compression ? "compression" : "relaxation", g.pressure, g.phi, g.z_all, g.kinetic_ratio,
+        stage_name(g.stage), g.pressure, g.phi, g.z_all, g.kinetic_ratio,
         g.steps, g.time_step, line->steps_per_second, line->elapsed, eta);
   }
   void say(const std::string& line) const {
@@ -182,7 +188,7 @@ void report_checkpoint(const PackCommandOptions& o, const PackProtocol<D>& p, st
           : fmt::format("this rung{}: {} steps compressing, {} at rest, {} recompression(s)",
                         a.complete ? "" : " since a resume from an older checkpoint", a.compressing, a.at_rest,
                         a.recompressions);
-  const char* stage = p.finished() ? "done" : g.stage == PackStage::compression ? "compression" : "relaxation";
+  const char* stage = stage_name(g.stage);
   if (o.json) {
     print_json({{"checkpoint", o.checkpoint_path()}, {"resumable", true}, {"stage", stage}, {"rung", g.rung + 1},
                 {"rungs", rungs}, {"rungs_done", p.results().size()}, {"target_pressure", g.target_pressure},
