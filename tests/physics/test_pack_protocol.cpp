@@ -406,6 +406,12 @@ TYPED_TEST(pack_protocol, step_accounts_match_a_tally_of_the_intervals) {
 // layouts. Format 3 lacks the gas's origin; format 2 also the trailing wall-clock seconds; format 1
 // also the relaxation setting in its fingerprint and FIRE's fields. Under damped relaxation FIRE's state is never used, so both
 // runs must end with the bits of an uninterrupted one.
+// The tail of a format-5 checkpoint written before any rung has finished: the step accounts (a
+// count of finished rungs, 0, then the current rung's three counters and its flag), then the
+// SHA-256 of all the bytes before it. Older formats are these bytes shorter.
+constexpr std::size_t kStepAccounts = 8 + 3 * 8 + 1;
+constexpr std::size_t kDigest = 32;
+
 TEST(pack_protocol_resume, format_1_2_and_3_checkpoints_resume_with_the_same_bits) {
   PackProtocolSettings s = settings<3>(0.5, 1e-5);
   s.gas_origin = "--n 200 --seed 4";
@@ -418,10 +424,6 @@ TEST(pack_protocol_resume, format_1_2_and_3_checkpoints_resume_with_the_same_bit
   const std::string magic5 = "granjam pack checkpoint, format 5";
   const std::size_t header = 8 + magic5.size() + 4 + 8 + s.fingerprint().size() + 8 + s.gas_origin.size();
   ASSERT_EQ(v5.substr(8, magic5.size()), magic5);
-  constexpr std::size_t kDigest = 32;  // format 5's trailing SHA-256
-  // Format 5's step accounts before it: a count (no rung finished yet) and the current rung's
-  // three counters and flag.
-  constexpr std::size_t kStepAccounts = 8 + 3 * 8 + 1;
   constexpr std::size_t kWallField = 8;
   constexpr std::size_t kFireFields = 1 + 4 * 8;  // active flag, alpha, step factor, two counters
   ASSERT_TRUE(first.results().empty());
@@ -496,10 +498,10 @@ TEST(pack_protocol_resume, a_changed_or_cut_checkpoint_is_refused) {
   const std::string bytes = first.checkpoint(3.0);
   ASSERT_EQ(resume_refusal(s, bytes), "");
   // The digest is the SHA-256 of all that comes before it, as written out by the hash alone.
-  EXPECT_EQ(io::sha256_hex(bytes.substr(0, bytes.size() - 32)),
+  EXPECT_EQ(io::sha256_hex(bytes.substr(0, bytes.size() - kDigest)),
             [&] {
               std::string hex;
-              for (std::size_t k = bytes.size() - 32; k < bytes.size(); ++k)
+              for (std::size_t k = bytes.size() - kDigest; k < bytes.size(); ++k)
                 hex += fmt::format("{:02x}", static_cast<unsigned char>(bytes[k]));
               return hex;
             }());
@@ -543,9 +545,10 @@ TEST(pack_protocol_resume, a_larger_step_budget_resumes_with_the_same_bits) {
   old.put_string(magic);
   old.put<std::int32_t>(3);
   old.put_string(legacy);
-  // Format 4 (its magic above): without format 5's step accounts (no rung finished: 8 + 25 bytes) and digest.
+  // Format 4 (its magic above): without format 5's step accounts and digest.
   ASSERT_TRUE(capped.results().empty());
-  const std::string legacy_bytes = old.bytes() + bytes.substr(header, bytes.size() - header - 33 - 32);
+  const std::string legacy_bytes =
+      old.bytes() + bytes.substr(header, bytes.size() - header - kStepAccounts - kDigest);
   expect_same_bits(whole, run_to_end(PackProtocol<3>::resume(s, legacy_bytes)));
   // Its other fields are still compared.
   PackProtocolSettings other = s;
