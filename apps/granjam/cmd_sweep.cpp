@@ -303,8 +303,10 @@ void run_serial(const Campaign& c, campaign::UnitIndex& index, SweepProgress& pr
 #ifdef GRANJAM_HAVE_MPI
 // Messages between rank 0 (coordinator) and the workers, as strings:
 //   worker -> 0, kTagResult: "" (first request) or "name\nok\nmessage\nz phi pressure kappa wall\nhost"
+//   worker -> 0, kTagStopped: "name\nsignal": the unit's pack stopped on a signal with its state in
+//     its checkpoint; the worker leaves without asking for more work
 //   0 -> worker, kTagWork: a unit name, or "" for "stop".
-constexpr int kTagResult = 1, kTagWork = 2;
+constexpr int kTagResult = 1, kTagWork = 2, kTagStopped = 3;
 
 void send_text(const std::string& s, int to, int tag) {
   MPI_Send(s.data(), static_cast<int>(s.size()), MPI_CHAR, to, tag, MPI_COMM_WORLD);
@@ -347,26 +349,62 @@ std::pair<std::string, Outcome> decode(const std::string& s) {
 }
 
 /// Rank 0: hands out units on request, records results; polls without spinning a core.
+///
+/// Signals (docs/campaigns.md): mpirun and srun pass a SIGTERM or SIGINT on to every rank. On its
+/// own signal rank 0 hands out no more units and waits for the workers: each running unit's pack
+/// stops at the end of its interval and writes its checkpoint, and its worker reports it with
+/// kTagStopped. A worker stopped alone (its rank signalled, not rank 0) leaves, and the others go
+/// on. Either way the units stopped stay `running` in the index, for the next sweep to resume, and
+/// the sweep ends with 128 + the signal. A second signal to rank 0 ends it at once.
 void coordinate(campaign::UnitIndex& index, int workers, SweepProgress& progress) {
-  int stopped = 0;
-  while (stopped < workers) {
+  StopSignalScope signals;
+  int own_signal = 0, first_signal = 0;
+  std::vector<std::string> stopped_units;
+  int active = workers;  // workers not yet told to stop, and not yet heard to stop
+  while (active > 0) {
+    if (!own_signal && (own_signal = signals.take())) {
+      if (!first_signal) first_signal = own_signal;
+      progress.say(fmt::format("{}: no more units handed out; waiting for the running ones to stop",
+                               signal_name(own_signal)));
+    }
     int flag = 0;
     MPI_Status st;
-    MPI_Iprobe(MPI_ANY_SOURCE, kTagResult, MPI_COMM_WORLD, &flag, &st);
+    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
     if (!flag) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       continue;
     }
     int source = 0;
-    const std::string msg = receive_text(st.MPI_SOURCE, kTagResult, &source);
+    const std::string msg = receive_text(st.MPI_SOURCE, st.MPI_TAG, &source);
+    if (st.MPI_TAG == kTagStopped) {
+      std::istringstream in(msg);
+      std::string name;
+      int signal = 0;
+      std::getline(in, name);
+      in >> signal;
+      stopped_units.push_back(name);
+      if (!first_signal) first_signal = signal;
+      progress.say(fmt::format("{} stopped by {} on rank {}; its checkpoint is kept", name, signal_name(signal), source));
+      --active;
+      continue;
+    }
     if (!msg.empty()) {
       const auto [name, out] = decode(msg);
       record(index, name, out);
       progress.finished(name, out, index.counts());
     }
-    const auto next = index.claim_next(fmt::format("{} (rank {})", host_name(), source));
+    const auto next = own_signal ? std::nullopt : index.claim_next(fmt::format("{} (rank {})", host_name(), source));
     send_text(next.value_or(""), source, kTagWork);
-    if (!next) ++stopped;
+    if (!next) --active;
+  }
+  if (first_signal) {
+    std::string names;
+    for (const std::string& n : stopped_units) names += (names.empty() ? "" : ", ") + n;
+    const std::string left = stopped_units.empty()
+                                 ? "no unit left running"
+                                 : fmt::format("{} unit(s) left running with their checkpoints ({})", stopped_units.size(), names);
+    throw StoppedBySignal(first_signal, fmt::format("sweep stopped by {}: {}; the same command continues the campaign",
+                                                    signal_name(first_signal), left));
   }
 }
 
@@ -376,7 +414,18 @@ void work(const Campaign& c) {
     send_text(result, 0, kTagResult);
     const std::string name = receive_text(0, kTagWork, nullptr);
     if (name.empty()) return;
-    result = encode(name, run_unit(c, unit_named(c, name)));
+    try {
+      result = encode(name, run_unit(c, unit_named(c, name)));
+    } catch (const StoppedBySignal& e) {
+      // The unit's state is in its checkpoint. Rank 0 learns that this rank has stopped, and the
+      // rank waits, without work, for the job to end: rank 0 ends the sweep once every worker
+      // has stopped or finished, and mpirun then ends the other ranks. Neither leaves through
+      // MPI_Finalize, which waits for every rank (and, once mpirun itself had the signal,
+      // for a teardown that never serves it).
+      std::cerr << "granjam: " << e.what() << std::endl;
+      send_text(fmt::format("{}\n{}", name, e.signal()), 0, kTagStopped);
+      while (true) std::this_thread::sleep_for(std::chrono::seconds(1));
+    }
   }
 }
 
@@ -492,7 +541,12 @@ void run(const SweepOptions& o) {
       throw InputError(c.output, error);
     }
     progress.say(fmt::format("{}: {} units in '{}', {} workers", c.file, c.units.size(), c.output, size - 1));
-    coordinate(*index, size - 1, progress);
+    try {
+      coordinate(*index, size - 1, progress);
+    } catch (const StoppedBySignal&) {
+      finalize.on = false;  // the stopped workers wait without finalizing (see work)
+      throw;
+    }
     const auto counts = index->counts();
     progress.say(fmt::format("{} done, {} failed of {}", counts.done, counts.failed, counts.total()));
     if (counts.failed) throw NotConvergedError(fmt::format("{} unit(s) failed: granjam sweep --status {} lists them; "
