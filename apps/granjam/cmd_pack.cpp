@@ -280,6 +280,8 @@ void run(PackCommandOptions& o) {
                             {"mu", friction_json(po.mu)},
                             {"seed", po.seed},
                             {"phi_init", po.initial_fraction()},
+                            {"restitution", s.engine.collision_restitution()},
+                            {"damping_coefficient", s.engine.normal_damping_coefficient()},
                             {"protocol", po.jamming ? "jamming" : "pressure"},
                             {"output", o.output},
                             {"steps", result.steps},
@@ -343,7 +345,7 @@ void register_pack(CLI::App& app) {
   cmd->add_option("--seed", o->pack.seed, "random seed")->check(whole_number())->capture_default_str();
   cmd->add_option("--pressure", o->pack.pressure, "target pressure [Pa; N/m in 2D]");
   cmd->add_flag("--jamming", o->pack.jamming, "climb a ladder of pressures and extrapolate the jamming point");
-  cmd->add_option("--ladder", o->pack.ladder, "pressures of the --jamming ladder, increasing (default (3e-7, 1e-6, 3e-6, 1e-5) E*)")
+  cmd->add_option("--ladder", o->pack.ladder, "pressures of the --jamming ladder, increasing [Pa; N/m in 2D] (default (3e-7, 1e-6, 3e-6, 1e-5) E*, times 2R in 2D)")
       ->delimiter(',');
   cmd->add_option("--inertial-number", o->pack.inertial_number, "bound on the inertial number at the target pressure")
       ->capture_default_str();

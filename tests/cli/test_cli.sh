@@ -404,6 +404,22 @@ else
   fail "impact at 1000 m/s: $(cat "$err")"
 fi
 if [ -n "$(ls "$work")" ]; then fail "bad input left files: $(ls "$work")"; else passed=$((passed + 1)); fi
+# The file records the contact damping that was used. --damping-coefficient A: `damping_coefficient`
+# A and `restitution` e(A), not the default 0.5 (which it had recorded). Then --restitution e(A)
+# must give back alpha = A: the map's inversion (bisection) against its forward integration.
+if "$granjam" pack --n 150 --pressure 1e6 --inertial-number 1e-3 --damping-coefficient 0.3 -o "$work/alpha.h5" --quiet --json >"$out" 2>"$err" &&
+  e=$("$python" -c '
+import json, sys, h5py
+a, j = h5py.File(sys.argv[1], "r").attrs, json.load(open(sys.argv[2]))
+assert a["damping_coefficient"] == 0.3 == j["damping_coefficient"], (a["damping_coefficient"], j["damping_coefficient"])
+assert 0.3 < a["restitution"] < 0.9 and a["restitution"] != 0.5 and a["restitution"] == j["restitution"], a["restitution"]
+print(repr(float(a["restitution"])))' "$work/alpha.h5" "$out") &&
+  "$granjam" pack --n 150 --pressure 1e6 --inertial-number 1e-3 --restitution "$e" -o "$work/e.h5" --quiet 2>"$err" &&
+  "$python" -c 'import sys, h5py; a = h5py.File(sys.argv[1], "r").attrs; assert abs(a["damping_coefficient"] / 0.3 - 1) < 1e-6, a["damping_coefficient"]; assert a["restitution"] == float(sys.argv[2])' "$work/e.h5" "$e"; then
+  passed=$((passed + 1))
+else
+  fail "pack --damping-coefficient: the file's restitution and damping_coefficient: $(tail -3 "$err")"
+fi
 # --checkpoint on the --output path: the run wrote the packing, then removed it as its checkpoint.
 echo "a file to keep" >"$work/keep.h5"
 expect_error 2 "--checkpoint" pack --n 300 --pressure 1e5 --quiet -o "$work/keep.h5" --checkpoint "$work/keep.h5"

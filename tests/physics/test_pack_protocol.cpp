@@ -749,6 +749,33 @@ TEST(pack_protocol_time_step, a_fixed_step_is_used_and_too_coarse_a_step_stops_t
   }
 }
 
+// FIRE scales the step by up to 5 (docs/protocol.md, section 3). Under the advisor that stays
+// within t_k / 10 (5 dt_a <= 5 t_k / 50); with --time-step DT it is capped at t_k /
+// kMinStepsPerOscillation of the interval's stiffest contact. Here DT = 4 dt_a of the final
+// packing: the guard lets it pass (t_k / DT = 12.5), and FIRE's scaling alone would take the
+// step to 20 dt_a = t_k / 2.5. Checked against the advice of the overlaps after each interval
+// (which moved a little within it: 2 % allowed).
+TEST(pack_protocol_time_step, fire_under_a_fixed_step_keeps_the_oscillation_bound) {
+  PackProtocolSettings s = settings<3>(0.0, 1e-4);
+  s.relaxation = RelaxationMethod::fire;
+  const GasState<3> gas = small_gas<3>(200, 5);
+  const PackProtocol<3> advised = run_to_end(PackProtocol<3>(s, gas));
+  ASSERT_TRUE(advised.finished());
+  const double dt_a = advise_time_step(Material::glass(), kRadius, 0.0, max_overlap(advised.engine())).time_step;
+  s.time_step = 4.0 * dt_a;
+  PackProtocol<3> fixed(s, gas);
+  double worst = 0.0, largest = 0.0;
+  while (!fixed.finished() && !fixed.step_cap_reached()) {
+    fixed.advance();
+    const double t_k = advise_time_step(Material::glass(), kRadius, 0.0, max_overlap(fixed.engine())).oscillation_time;
+    worst = std::fmax(worst, fixed.engine().time_step() * kMinStepsPerOscillation / t_k);
+    largest = std::fmax(largest, fixed.engine().time_step());
+  }
+  EXPECT_TRUE(fixed.finished());
+  EXPECT_GT(largest, 1.1 * *s.time_step);  // FIRE did scale the step up, so the cap was what held it
+  EXPECT_LE(worst, 1.02);
+}
+
 TEST(pack_protocol_settings, bad_values_name_their_option) {
   auto expect_option = [](PackProtocolSettings s, const std::string& option) {
     try {

@@ -34,6 +34,14 @@ void validate(const EngineSettings& s) {
     throw InputError("--max-overlap", fmt::format("must lie in (0, 1] (got {})", s.max_overlap_fraction));
 }
 
+double EngineSettings::normal_damping_coefficient() const {
+  return damping_coefficient ? *damping_coefficient : damping_from_restitution(restitution);
+}
+
+double EngineSettings::collision_restitution() const {
+  return damping_coefficient ? restitution_from_damping(*damping_coefficient) : restitution;
+}
+
 template <int D>
 Engine<D>::Engine(const EngineSettings& settings, const PeriodicBox<D>& box, Particles<D> particles,
                   std::vector<Wall> walls)
@@ -50,8 +58,7 @@ Engine<D>::Engine(const EngineSettings& settings, const PeriodicBox<D>& box, Par
     if (w.axis < 0 || w.axis >= D || (w.side != 1 && w.side != -1)) throw InputError("wall", "axis or side out of range");
   if (!settings_.skin) settings_.skin = default_skin(particles_.max_radius());
 
-  const double alpha = settings_.damping_coefficient ? *settings_.damping_coefficient
-                                                     : damping_from_restitution(settings_.restitution);
+  const double alpha = settings_.normal_damping_coefficient();
   pair_law_ = ContactLawParams::make(effective_moduli(settings_.material, settings_.material), alpha, settings_.friction);
   wall_law_ = ContactLawParams::make(effective_moduli_with_rigid_wall(settings_.material), alpha, settings_.friction);
   if (settings_.tangential_damping_factor) {

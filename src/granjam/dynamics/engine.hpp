@@ -41,6 +41,12 @@ struct EngineSettings {
   /// What a blow-up message advises, in the caller's options (granjam impact has no --time-step);
   /// the message adds the time step in use. Not part of the state.
   std::string blow_up_advice = "the loading is too fast, or the time step too long, for these contacts";
+
+  /// The Tsuji alpha the contacts use: damping_coefficient, or the alpha of `restitution`.
+  double normal_damping_coefficient() const;
+  /// The restitution of a head-on collision under that alpha: `restitution`, or e(alpha) when
+  /// damping_coefficient is set (what a packing file records as its `restitution`).
+  double collision_restitution() const;
 };
 
 /// Throws InputError naming the offending option.

@@ -280,6 +280,8 @@ void PackProtocol<D>::update_time_step() {
         "dt ({:.4g} s now)",
         steps_, interval_time_step_, advice.oscillation_time, advice.oscillation_time / interval_time_step_,
         kMinStepsPerOscillation, advice.time_step));
+  fire_step_cap_ = settings_.time_step ? advice.oscillation_time / kMinStepsPerOscillation
+                                       : std::numeric_limits<double>::infinity();
   engine_.set_time_step(interval_time_step_);
 }
 
@@ -298,7 +300,7 @@ void PackProtocol<D>::run_interval() {
     return;
   }
   for (std::uint64_t k = 0; k < settings_.control_interval; ++k) {
-    engine_.set_time_step(fire_.step_factor * interval_time_step_);
+    engine_.set_time_step(std::fmin(fire_.step_factor * interval_time_step_, fire_step_cap_));
     engine_.step();
     fire_.mix(engine_.particles());
   }

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -160,6 +161,10 @@ class PackProtocol {
   double r_min_ = 0.0, r_max_ = 0.0, mean_diameter_ = 0.0;
   double rung_damping_ = 0.0;        ///< gamma_b of this rung
   double interval_time_step_ = 0.0;  ///< dt of this control interval (the advisor's or --time-step), before FIRE's factor
+  /// With --time-step, the largest step FIRE may take in this interval: t_k / kMinStepsPerOscillation
+  /// of the interval's stiffest contact (the advisor's dt_a <= t_k / 50 keeps 5 dt_a below it
+  /// already); infinite under the advisor, which leaves its steps as they were.
+  double fire_step_cap_ = std::numeric_limits<double>::infinity();
   bool fire_active_ = false;
   FireRelaxation fire_;
   std::vector<RungResult> results_;
