@@ -402,16 +402,16 @@ TYPED_TEST(pack_protocol, step_accounts_match_a_tally_of_the_intervals) {
   EXPECT_GT(recompressions, 0u);  // near jamming the first rung goes back to compression
 }
 
-// Checkpoints of formats 1 to 3 still resume: made here from a format-4 checkpoint by the older
-// layouts. Format 3 lacks the gas's origin; format 2 also the trailing wall-clock seconds; format 1
-// also the relaxation setting in its fingerprint and FIRE's fields. Under damped relaxation FIRE's state is never used, so both
-// runs must end with the bits of an uninterrupted one.
 // The tail of a format-5 checkpoint written before any rung has finished: the step accounts (a
 // count of finished rungs, 0, then the current rung's three counters and its flag), then the
 // SHA-256 of all the bytes before it. Older formats are these bytes shorter.
 constexpr std::size_t kStepAccounts = 8 + 3 * 8 + 1;
 constexpr std::size_t kDigest = 32;
 
+// Checkpoints of formats 1 to 3 still resume: made here from a format-4 checkpoint by the older
+// layouts. Format 3 lacks the gas's origin; format 2 also the trailing wall-clock seconds; format 1
+// also the relaxation setting in its fingerprint and FIRE's fields. Under damped relaxation FIRE's state is never used, so both
+// runs must end with the bits of an uninterrupted one.
 TEST(pack_protocol_resume, format_1_2_and_3_checkpoints_resume_with_the_same_bits) {
   PackProtocolSettings s = settings<3>(0.5, 1e-5);
   s.gas_origin = "--n 200 --seed 4";
