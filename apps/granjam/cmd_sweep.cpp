@@ -422,7 +422,7 @@ void work(const Campaign& c) {
       // has stopped or finished, and mpirun then ends the other ranks. Neither leaves through
       // MPI_Finalize, which waits for every rank (and, once mpirun itself had the signal,
       // for a teardown that never serves it).
-      std::cerr << "granjam: " << e.what() << std::endl;
+      std::cerr << fmt::format("granjam: {}\n", e.what()) << std::flush;  // one write: ranks stop together
       send_text(fmt::format("{}\n{}", name, e.signal()), 0, kTagStopped);
       while (true) std::this_thread::sleep_for(std::chrono::seconds(1));
     }

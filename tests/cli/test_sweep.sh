@@ -2,7 +2,7 @@
 # granjam sweep (docs/campaigns.md): bad campaign files exit 2 naming file, line and key, with
 # nothing written; a serial campaign; the same campaign under mpirun -np 2 and 3 gives the same bits,
 # every unit done exactly once; kill -9 at random moments (the whole job, and one MPI rank), and
-# SIGTERM (to the serial sweep, and to mpirun), then rerun: the packings equal the uninterrupted
+# SIGTERM (to the serial sweep, and to every MPI rank), then rerun: the packings equal the uninterrupted
 # campaign's bit for bit; failed units are recorded
 # and --retry-failed reruns them; a directory made with other settings is refused without --force.
 # Usage: test_sweep.sh PATH/TO/granjam
@@ -242,11 +242,12 @@ import json, sys
 j = json.load(open(sys.argv[1]))
 assert sum(u["attempts"] for u in j["units"]) > 4, [(u["name"], u["attempts"]) for u in j["units"]]
 ' "$out" && passed=$((passed + 1)) || fail "one MPI rank killed: no unit was interrupted by the kills"
-  # SIGTERM to mpirun (a scheduler's time limit; Open MPI passes it on to every rank and kills them
-  # odls_base_sigkill_timeout, 1 s, later): both workers' units stop at the end of their interval
-  # and write their checkpoints, rank 0 hands out no more units and ends the sweep with 143, and
-  # the rerun resumes both units to the reference bits, each done once.
-  phase "SIGTERM to mpirun"
+  # SIGTERM to every rank at once, as Slurm sends it at a time limit (Open MPI's mpirun passes its
+  # own SIGTERM on the same way, but 1 s later, when these short units may have ended: measured by
+  # hand in docs/campaigns.md): both workers' units stop at the end of their interval and write
+  # their checkpoints, rank 0 hands out no more units and ends the sweep with 143, and the rerun
+  # resumes both units to the reference bits, each done once.
+  phase "SIGTERM to every MPI rank"
   campaign mpiterm mpiterm
   : >"$work/mpiterm.start"
   "${mpi[@]}" "$granjam" sweep "$work/mpiterm.toml" --quiet >/dev/null 2>"$err" &
@@ -256,30 +257,34 @@ assert sum(u["attempts"] for u in j["units"]) > 4, [(u["name"], u["attempts"]) f
     kill -0 "$pid" 2>/dev/null || break
     sleep 0.05
   done
-  launcher=$(pgrep -f -- "^mpirun .*sweep $work/mpiterm.toml" | head -1)
-  if [ -z "$launcher" ]; then
-    fail "SIGTERM to mpirun: no mpirun of the campaign found"
-  else
-    kill -TERM "$launcher"
+  ranks=()
+  for p in $(pgrep -f -- "sweep $work/mpiterm.toml"); do
+    [ "$(readlink "/proc/$p/exe" 2>/dev/null)" = "$(readlink -f "$granjam")" ] && ranks+=("$p")
+  done
+  if [ "${#ranks[@]}" -ne 3 ]; then
+    fail "SIGTERM to every MPI rank: ${#ranks[@]} ranks of the campaign found, not 3"
     wait "$pid"
-    stops=$(grep -c "stopped by SIGTERM at step" "$err")
+  else
+    kill -TERM "${ranks[@]}"
+    wait "$pid"
+    stops=$(grep -o "stopped by SIGTERM at step" "$err" | wc -l)  # the ranks' lines may share a line
     if [ "$stops" -ne 2 ] || ! grep -q "sweep stopped by SIGTERM: 2 unit(s) left running" "$err" ||
       ! gj sweep --status "$work/mpiterm" --json >"$out" || ! $python -c '
 import json, sys
 j = json.load(open(sys.argv[1]))
 assert j["failed"] == 0 and j["running"] == 2, [(u["name"], u["status"], u["message"]) for u in j["units"]]
 ' "$out"; then
-      fail "SIGTERM to mpirun: $stops units stopped (expected 2): $(grep -v -e '^---' -e '^$' "$err" | tail -4) $(head -c 300 "$out")"
+      fail "SIGTERM to every MPI rank: $stops units stopped (expected 2): $(grep -v -e '^---' -e '^$' "$err" | head -12)"
     elif compgen -G "$work/mpiterm/units/*.tmp*" >/dev/null; then
-      fail "SIGTERM to mpirun: a checkpoint was cut while written: $(ls "$work/mpiterm/units")"
+      fail "SIGTERM to every MPI rank: a checkpoint was cut while written: $(ls "$work/mpiterm/units")"
     else
       passed=$((passed + 1))
     fi
   fi
   "${mpi[@]}" "$granjam" sweep "$work/mpiterm.toml" --quiet >/dev/null 2>&1 ||
-    fail "mpirun rerun after SIGTERM exited $? (124: ran past ${limit} s)"
-  same_as_ref "$work/mpiterm" "SIGTERM to mpirun and rerun"
-  done_once "$work/mpiterm" "SIGTERM to mpirun and rerun"
+    fail "mpirun rerun after SIGTERM to every rank exited $? (124: ran past ${limit} s)"
+  same_as_ref "$work/mpiterm" "SIGTERM to every MPI rank and rerun"
+  done_once "$work/mpiterm" "SIGTERM to every MPI rank and rerun"
 else
   echo "test_sweep: granjam was built without MPI: the mpirun checks are skipped"
 fi
