@@ -201,6 +201,14 @@ if command -v mpirun >/dev/null && "$granjam" sweep --help | grep -q . && [ -n "
       fail "mpirun -np $np sweep (exit $?; 124: ran past ${limit} s): $(tail -3 "$err")"
     fi
   done
+  # campaign_ranks NAME: the PIDs, oldest first, of the processes running this granjam on campaign
+  # NAME (its ranks; not mpirun, whose command line names the campaign too).
+  campaign_ranks() {
+    local p
+    for p in $(pgrep -f -- "sweep $work/$1.toml"); do
+      [ "$(readlink "/proc/$p/exe" 2>/dev/null)" = "$(readlink -f "$granjam")" ] && echo "$p"
+    done
+  }
   phase "one MPI rank killed"
   campaign mpikill mpikill
   kills=0
@@ -220,10 +228,7 @@ if command -v mpirun >/dev/null && "$granjam" sweep --help | grep -q . && [ -n "
     sleep "$($python -c 'import random; print(round(random.uniform(0.0, 0.3), 2))')"
     # One rank killed: the newest process running this granjam on this campaign (not mpirun,
     # whose command line names it too). mpirun then ends the job.
-    victim=""
-    for p in $(pgrep -f -- "sweep $work/mpikill.toml"); do
-      [ "$(readlink "/proc/$p/exe" 2>/dev/null)" = "$(readlink -f "$granjam")" ] && victim=$p
-    done
+    victim=$(campaign_ranks mpikill | tail -1)
     if [ -n "$victim" ] && kill -KILL "$victim" 2>/dev/null; then
       kills=$((kills + 1))
     else
@@ -257,10 +262,7 @@ assert sum(u["attempts"] for u in j["units"]) > 4, [(u["name"], u["attempts"]) f
     kill -0 "$pid" 2>/dev/null || break
     sleep 0.05
   done
-  ranks=()
-  for p in $(pgrep -f -- "sweep $work/mpiterm.toml"); do
-    [ "$(readlink "/proc/$p/exe" 2>/dev/null)" = "$(readlink -f "$granjam")" ] && ranks+=("$p")
-  done
+  read -r -a ranks <<<"$(campaign_ranks mpiterm | tr '\n' ' ')"
   if [ "${#ranks[@]}" -ne 3 ]; then
     fail "SIGTERM to every MPI rank: ${#ranks[@]} ranks of the campaign found, not 3"
     wait "$pid"
